@@ -82,9 +82,9 @@ def check_readable(fig) -> dict:
 def caption_names(caption: str) -> list[str]:
     """The labels a caption says were left out ("not labelled (crowded): H2-H4, L2 near H1; ..."),
     read independently of the code that wrote it."""
-    if not caption:
-        return []
     body = " ".join(caption.split()).removeprefix("not labelled (crowded): ")
+    if not body:  # no caption, or only the blank lines the layout reserved (a caption needed them earlier)
+        return []
     out = []
     for part in body.split("; "):
         names, _near = part.rsplit(" near ", 1)

@@ -165,6 +165,12 @@ point = st.tuples(st.floats(-1.9, 11.9), st.floats(-3.9, 3.9))
     leaves=[(11.899999999999999, 0.0), (0.0, 0.0), (10.402142334497675, 2.545810551953679), (0.0, 0.0),
             (7.160070575781777, 0.0), (11.9, 0.0), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0)],
     shrink=0.7831028202111865)
+@example(  # the final layout needed no caption: only the blank lines reserved earlier remained (" ")
+    hits=[(0.0, 3.376040550290321)],
+    leaves=[(0.0, 0.0), (5.791586039711991, 0.0), (0.0, 0.0), (10.3500495844797, 0.0),
+            (-0.11319511729053211, 1.387737585346779), (10.710109235228435, 0.0), (3.9213246112878744, 0.0),
+            (3.9213246112878744, 0.0), (0.0, 0.0), (0.0, 0.0)],
+    shrink=0.45242582368157136)
 def test_any_events_give_a_readable_plot_that_names_every_label(hits, leaves, shrink):
     # clustered or spread: pull every point toward (5, 0) by ``shrink``
     def pull(p):
