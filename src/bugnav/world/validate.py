@@ -38,6 +38,7 @@ from shapely.geometry import LinearRing, Point, Polygon
 from shapely.validation import explain_validity
 
 from bugnav.errors import SceneError
+from bugnav.geometry.grid import _register_cells
 from bugnav.geometry.polygons import ring_neighbours, strip_closing_repeat
 from bugnav.geometry.tolerance import MAX_COORDINATE, MAX_FLOAT_TOL, MAX_OFFSET_RATIO, Tolerance
 from bugnav.world.arrays import SceneArrays
@@ -503,10 +504,11 @@ def validate_scene(scene: Scene, source: str = "<scene>", *, max_vertices: int |
 
 
 def scene_polygons_checked(scene: Scene, source: str = "<scene>", *, max_vertices: int | None = None,
-                           arrays: SceneArrays | None = None) -> tuple[np.ndarray, bool]:
+                           arrays: SceneArrays | None = None) -> tuple[np.ndarray | None, bool]:
     """:func:`validate_scene`, returning what it built: the obstacles as shapely polygons (an object
     array) and whether they are the scene's own rings (no closing repeat was dropped), in which case
-    they are :func:`bugnav.world.shapes.scene_polygons` (the bounds' metrics reuse them).
+    they are :func:`bugnav.world.shapes.scene_polygons` (the bounds' metrics reuse them). A scene the
+    fast certificate accepts builds no polygon: ``(None, False)``.
     ``arrays``: the scene's :class:`~bugnav.world.arrays.SceneArrays`, if already read."""
     limit = default_max_vertices() if max_vertices is None else max_vertices
     try:
@@ -515,6 +517,8 @@ def scene_polygons_checked(scene: Scene, source: str = "<scene>", *, max_vertice
         _check_finite(scene, a)
         _check_range(scene, a)
         tol = a.tol
+        if FAST_CERTIFICATE and _HAVE_NUMBA and len(a.points) >= max(3, GRID_MIN_VERTICES) and fast_certifies(scene, a):
+            return None, False  # valid (certified in one compiled pass, see "The fast certificate" below)
         rings = _Rings.of(scene, tol, a)
         certified: bool | None = False
         if not _suspicious_rings(rings, tol, simple=False).any():
@@ -947,3 +951,239 @@ def sweep_certifies(r: _Rings, tol: Tolerance) -> bool:
     if not sweep(pts, nxt, near, 0x9E3779B97F4A7C15):
         return False
     return bool(sweep(np.ascontiguousarray(pts[:, ::-1]), nxt, near, 0xD1B54A32D192ED03))
+
+
+# ----------------------------------------------------------------------------------------------------
+# The fast certificate: every rule of a valid scene in one compiled pass (no shapely object built)
+# ----------------------------------------------------------------------------------------------------
+#
+# Most scenes are valid, and most are far from breaking any rule. For them :func:`fast_certifies`
+# answers "valid" from the flat vertex arrays in one numba kernel; when it cannot (a rule is broken,
+# or a float decision is too close to call) validation takes the paths above, so every verdict and
+# message is theirs. Given the checks of rules 0-1 (vectorised, above), it requires:
+#
+# * rule 2 and the closing repeats: every ring has at least 3 vertices, its closing distance (first
+#   to last vertex) and every edge longer than 2 tol.length (so no closing repeat is dropped and no
+#   edge is zero-length), no spike and non-zero area by the screen of _suspicious_rings (doubled
+#   thresholds);
+# * rules 2-3: the grid certificate (grid_certifies: no two edges that are not neighbours on one ring
+#   within 2 tol.length, measured in floats; the same cell-pair budget);
+# * rule 4 (given that no two boundaries come near each other, nesting is point-in-polygon): every
+#   hole's first vertex inside its shell, no hole's first vertex inside another hole of its obstacle,
+#   no obstacle's first vertex inside another obstacle (shell minus holes); the crossing-number test
+#   with the half-open rule, each edge's side decided by the sign of a float orientation whose
+#   rounding error (below 1e-12 of its terms) cannot flip it, else no certificate;
+# * rule 5: the float distance from S and from T to every edge above tol.length by the slack of
+#   _check_free (GEOS's distance is within rounding of it), and neither inside an obstacle.
+#
+# Each requirement implies the corresponding check of the certified path above (which implies the
+# exact path's), so a certified scene is one the exact path accepts.
+
+FAST_CERTIFICATE = True  # tests switch it off to compare
+FAST_MAX_PIP_TESTS = 200_000_000  # edge tests of the nesting checks before giving up (then the paths above)
+
+
+@_jit
+def _pip(px, py, P, nxt, lo, hi):
+    """Point (px, py) against the rings stored in P[lo:hi] (closed by nxt): 1 inside (odd crossings),
+    0 outside, -1 if an edge's side is too close to call in floats."""
+    inside = False
+    for k in range(lo, hi):
+        ax = P[k, 0]
+        ay = P[k, 1]
+        j = nxt[k]
+        bx = P[j, 0]
+        by = P[j, 1]
+        if (ay > py) != (by > py):
+            t1 = (bx - ax) * (py - ay)
+            t2 = (by - ay) * (px - ax)
+            o = t1 - t2
+            if abs(o) <= 1e-12 * (abs(t1) + abs(t2)):
+                return -1
+            if (o > 0.0) == (by > ay):
+                inside = not inside
+    return 1 if inside else 0
+
+
+@_jit
+def _fast_kernel(P, start, count, owner, index, n_obs, sx, sy, tx, ty, tl, sin2, max_pairs, max_pip):
+    """The fast certificate (see the comment above): True if the scene is certainly valid."""
+    n = P.shape[0]
+    n_rings = start.shape[0]
+    if n < 3 or n_obs == 0:
+        return False
+    near = 2.0 * tl
+    nxt = np.empty(n, dtype=np.int64)
+    for r in range(n_rings):  # rule 2's screen, ring by ring
+        s = start[r]
+        c = count[r]
+        if c < 3:
+            return False
+        for q in range(c - 1):
+            nxt[s + q] = s + q + 1
+        nxt[s + c - 1] = s
+        fx = P[s, 0]
+        fy = P[s, 1]
+        if math.sqrt((P[s + c - 1, 0] - fx) ** 2 + (P[s + c - 1, 1] - fy) ** 2) <= near:
+            return False  # a closing repeat (or nearly): the exact path strips it
+        far = s
+        dfar = -1.0
+        for q in range(c):
+            i = s + q
+            j = nxt[i]
+            p = s + c - 1 if q == 0 else i - 1
+            dx = P[j, 0] - P[i, 0]
+            dy = P[j, 1] - P[i, 1]
+            ln = math.sqrt(dx * dx + dy * dy)
+            if not ln > near:
+                return False
+            ix = P[i, 0] - P[p, 0]
+            iy = P[i, 1] - P[p, 1]
+            lin = math.sqrt(ix * ix + iy * iy)
+            if abs(ix * dy - iy * dx) <= sin2 * lin * ln and ix * dx + iy * dy < 0.0:
+                return False  # a spike, or nearly
+            d0 = math.sqrt((P[i, 0] - fx) ** 2 + (P[i, 1] - fy) ** 2)
+            if d0 > dfar:
+                dfar = d0
+                far = i
+        ax = P[far, 0] - fx
+        ay = P[far, 1] - fy
+        alen = math.sqrt(ax * ax + ay * ay)
+        if not alen > 0.0:
+            return False
+        off = 0.0
+        for q in range(c):
+            i = s + q
+            off = max(off, abs(ax * (P[i, 1] - fy) - ay * (P[i, 0] - fx)) / alen)
+        if not off > near:
+            return False  # all vertices on one line, or nearly
+    # rules 2-3: the grid certificate (as grid_certifies)
+    lox = P[:, 0].min()
+    loy = P[:, 1].min()
+    hix = P[:, 0].max()
+    hiy = P[:, 1].max()
+    spx = max(hix - lox, near)
+    spy = max(hiy - loy, near)
+    length = np.empty(n)
+    edges = np.empty((n, 4))
+    for i in range(n):
+        j = nxt[i]
+        edges[i, 0] = P[i, 0]
+        edges[i, 1] = P[i, 1]
+        edges[i, 2] = P[j, 0]
+        edges[i, 3] = P[j, 1]
+        length[i] = math.sqrt((P[j, 0] - P[i, 0]) ** 2 + (P[j, 1] - P[i, 1]) ** 2)
+    cs = max(np.median(length), math.sqrt(spx * spy / n), 4.0 * near)
+    nx = min(max(1, int(math.ceil(spx / cs)) + 1), 1 << 12)
+    ny = min(max(1, int(math.ceil(spy / cs)) + 1), 1 << 12)
+    if nx > 1:
+        cs = max(cs, spx / (nx - 1))
+    if ny > 1:
+        cs = max(cs, spy / (ny - 1))
+    keep = np.arange(n)
+    counts = np.zeros(nx * ny, dtype=np.int64)
+    _register_cells(edges, keep, lox - near, loy - near, cs, nx, ny, near, counts, False,
+                    np.zeros(0, dtype=np.int64))
+    pairs = 0.0
+    for c in range(nx * ny):
+        pairs += counts[c] * (counts[c] - 1) // 2
+    if pairs > max_pairs * n:
+        return False
+    cstart = np.zeros(nx * ny + 1, dtype=np.int64)
+    for c in range(nx * ny):
+        cstart[c + 1] = cstart[c] + counts[c]
+    cseg = np.zeros(cstart[-1], dtype=np.int64)
+    nexts = cstart[:-1].copy()
+    _register_cells(edges, keep, lox - near, loy - near, cs, nx, ny, near, nexts, True, cseg)
+    if not cells_apart(cstart, cseg, P, nxt, near):
+        return False
+    # rule 4: nesting by point in polygon (no two boundaries come near each other)
+    olo = np.empty(n_obs, dtype=np.int64)  # the vertices of obstacle o: P[olo[o]:ohi[o]]
+    ohi = np.empty(n_obs, dtype=np.int64)
+    for r in range(n_rings):
+        o = owner[r]
+        if index[r] == 0:
+            olo[o] = start[r]
+        ohi[o] = start[r] + count[r]
+    budget = max_pip
+    for r in range(n_rings):
+        if index[r] == 0:
+            continue
+        o = owner[r]
+        sh = olo[o]
+        shell_end = sh + count[r - index[r]]
+        hx = P[start[r], 0]
+        hy = P[start[r], 1]
+        budget -= shell_end - sh
+        if _pip(hx, hy, P, nxt, sh, shell_end) != 1:
+            return False  # not inside its shell (or too close to call)
+        r2 = r + 1
+        while r2 < n_rings and owner[r2] == o:  # the later holes of the same obstacle
+            budget -= count[r] + count[r2]
+            if budget < 0:
+                return False
+            if _pip(P[start[r2], 0], P[start[r2], 1], P, nxt, start[r], start[r] + count[r]) != 0:
+                return False
+            if _pip(hx, hy, P, nxt, start[r2], start[r2] + count[r2]) != 0:
+                return False
+            r2 += 1
+    bx0 = np.empty(n_obs)
+    bx1 = np.empty(n_obs)
+    by0 = np.empty(n_obs)
+    by1 = np.empty(n_obs)
+    for o in range(n_obs):
+        bx0[o] = P[olo[o]:ohi[o], 0].min()
+        bx1[o] = P[olo[o]:ohi[o], 0].max()
+        by0[o] = P[olo[o]:ohi[o], 1].min()
+        by1[o] = P[olo[o]:ohi[o], 1].max()
+    probe_x = np.empty(n_obs)
+    for o in range(n_obs):
+        probe_x[o] = P[olo[o], 0]
+    order = np.argsort(probe_x)
+    sorted_x = probe_x[order]
+    for o in range(n_obs):  # the first vertices of the other obstacles inside obstacle o's box
+        a = np.searchsorted(sorted_x, bx0[o], side="left")
+        b = np.searchsorted(sorted_x, bx1[o], side="right")
+        for u in range(a, b):
+            i = order[u]
+            if i == o:
+                continue
+            px = P[olo[i], 0]
+            py = P[olo[i], 1]
+            if py < by0[o] or py > by1[o]:
+                continue
+            budget -= ohi[o] - olo[o]
+            if budget < 0:
+                return False
+            if _pip(px, py, P, nxt, olo[o], ohi[o]) != 0:
+                return False
+    # rule 5: S and T in free space, off every boundary
+    big = 0.0
+    for i in range(n):
+        big = max(big, abs(P[i, 0]), abs(P[i, 1]))
+    for w in range(2):
+        px = sx if w == 0 else tx
+        py = sy if w == 0 else ty
+        slack = 1e-9 * (tl + big + abs(px) + abs(py))
+        for i in range(n):
+            j = nxt[i]
+            if not pseg(px, py, P[i, 0], P[i, 1], P[j, 0], P[j, 1]) > tl + slack:
+                return False
+        for o in range(n_obs):
+            if bx0[o] <= px <= bx1[o] and by0[o] <= py <= by1[o]:
+                if _pip(px, py, P, nxt, olo[o], ohi[o]) != 0:
+                    return False
+    return True
+
+
+def fast_certifies(scene: Scene, a: SceneArrays) -> bool:
+    """True if the fast certificate (see the comment above) shows ``scene`` valid; False if it cannot
+    (then the other paths decide). Needs numba; rules 0-1 must have been checked."""
+    if not _HAVE_NUMBA or len(a.points) < 3:
+        return False
+    tl = a.tol.length
+    return bool(_fast_kernel(np.ascontiguousarray(a.points, dtype=np.float64), a.ring_start, a.ring_count,
+                             a.ring_owner, a.ring_index, a.n_obstacles, float(scene.start[0]),
+                             float(scene.start[1]), float(scene.goal[0]), float(scene.goal[1]), tl,
+                             2.0 * math.sin(a.tol.angle), float(GRID_MAX_PAIRS_PER_EDGE),
+                             FAST_MAX_PIP_TESTS))
