@@ -87,3 +87,50 @@ def test_a_repeated_vertex_is_one_vertex_in_the_local_minima():
                   obstacles=[Obstacle(shell=[clean[0], clean[0], *clean[1:]])])
     assert scene_metrics(scene).crossings == scene_metrics(Scene(start=(2.0, -3.0), goal=goal,
                                                                  obstacles=[Obstacle(shell=clean)])).crossings
+
+
+# ---------------------------------------------------------------------------------------------------
+# The compiled pass (numba) against the numpy version: the same SceneMetrics, bit for bit
+# ---------------------------------------------------------------------------------------------------
+
+import pytest  # noqa: E402
+
+from bugnav.world import metrics as M  # noqa: E402
+from tests.strategies import random_hard_scene  # noqa: E402
+
+
+def _compiled_is_numpy(scene, monkeypatch):
+    fast = scene_metrics(scene)
+    with monkeypatch.context() as m:
+        m.setattr(M, "HAVE_KERNEL", False)
+        slow = scene_metrics(scene)
+    assert fast == slow and [v.hex() for v in fast.perimeters] == [v.hex() for v in slow.perimeters], scene.name
+    return fast
+
+
+@pytest.mark.skipif(not M.HAVE_KERNEL, reason="numba not installed")
+def test_the_compiled_metrics_are_the_numpy_ones_bit_for_bit(monkeypatch):
+    calls = []
+    real = M._metrics_pass
+    monkeypatch.setattr(M, "_metrics_pass", lambda *a: calls.append(1) or real(*a))
+    seen_cross, seen_meets = set(), set()
+    for seed in range(25):
+        for sc in (random_scene(seed, enclose=[None, "start", "goal", "both"][seed % 4]), random_hard_scene(seed)):
+            for kw in ({}, {"shift": (1e9, -1e9)}, {"scale": 1e-6, "angle": 1.0}, {"collinear": True}):
+                t = transformed(sc, **kw)
+                m = _compiled_is_numpy(t, monkeypatch)
+                seen_cross |= set(m.crossings)
+                seen_meets |= set(m.meets_disc)
+                v = t.obstacles[0].shell[0]  # S placed so that ST passes through a vertex
+                S = (2 * v[0] - t.goal[0], 2 * v[1] - t.goal[1])
+                _compiled_is_numpy(Scene(S, t.goal, t.obstacles), monkeypatch)
+                _compiled_is_numpy(Scene(t.start, t.start, t.obstacles), monkeypatch)  # D = 0
+    assert calls and {0, 2} <= seen_cross and seen_meets == {True, False}
+
+
+@pytest.mark.skipif(not M.HAVE_KERNEL, reason="numba not installed")
+@settings(max_examples=80, deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@given(variant_scenes())
+def test_the_compiled_metrics_agree_on_transformed_scenes(monkeypatch, scene):
+    _compiled_is_numpy(scene, monkeypatch)

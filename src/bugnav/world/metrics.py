@@ -11,6 +11,7 @@ along obstacle i's boundary (computed on first use). The bounds themselves are i
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -18,6 +19,7 @@ import numpy as np
 import shapely
 from shapely.geometry import LineString, Point
 
+from bugnav.geometry.jit import HAVE_NUMBA, numba
 from bugnav.geometry.tolerance import Tolerance
 from bugnav.world.arrays import SceneArrays
 from bugnav.world.scene import Scene
@@ -154,6 +156,8 @@ def scene_metrics(scene: Scene, arrays: SceneArrays | None = None, polygons=None
     D = scene.D
     if n_obs == 0:
         return SceneMetrics(D, (), (), (), scene)
+    if HAVE_KERNEL and len(a.points) and (a.ring_count > 0).all() and np.isfinite(a.points).all():
+        return _scene_metrics_compiled(scene, a, polygons)
     pts = a.points
     rid = a.vertex_ring()
     last = a.ring_start + a.ring_count - 1
@@ -275,3 +279,157 @@ def _point_segment_distances_many(p: np.ndarray, a: np.ndarray, b: np.ndarray) -
         return np.hypot(p[:, 0] - a[0, 0], p[:, 1] - a[0, 1])
     t = np.clip(((p[:, 0] - a[0, 0]) * d[0] + (p[:, 1] - a[0, 1]) * d[1]) / den, 0.0, 1.0)
     return np.hypot(a[0, 0] + t * d[0] - p[:, 0], a[0, 1] + t * d[1] - p[:, 1])
+
+
+# ----------------------------------------------------------------------------------------------------
+# The same metrics with the per-edge work in one compiled pass (numba): the same float expressions
+# where a value is kept (the perimeters, summed left to right from 0 as GEOS sums them), the same
+# screens (with their margins, far above a rounding difference) where shapely decides the doubtful
+# obstacles; bit for bit the numpy version's SceneMetrics.
+# ----------------------------------------------------------------------------------------------------
+
+#: the compiled pass is used (numba importable and ``BUGNAV_NO_NUMBA`` unset)
+HAVE_KERNEL = HAVE_NUMBA and os.environ.get("BUGNAV_NO_NUMBA", "") in ("", "0")
+
+
+def _kernel(f):
+    return numba.njit(cache=True, error_model="numpy")(f) if HAVE_KERNEL else f
+
+
+@_kernel
+def _metrics_pass(P, start, count, index, owner, n_obs, sx, sy, tx, ty, tl, cross_st, delta):
+    """Per obstacle: perimeter (GEOS's order), float distance from T, whether its box holds T; the
+    largest |coordinate|; and the edges near ST (``cross_st``) with whether each crosses it cleanly
+    and where (see _segments_near and _clean_crossings)."""
+    n = P.shape[0]
+    perim = np.zeros(n_obs)
+    dist = np.full(n_obs, np.inf)
+    lox = np.full(n_obs, np.inf)
+    loy = np.full(n_obs, np.inf)
+    hix = np.full(n_obs, -np.inf)
+    hiy = np.full(n_obs, -np.inf)
+    big = 0.0
+    ex = tx - sx
+    ey = ty - sy
+    L = math.hypot(ex, ey)
+    bx0 = min(sx, tx) - tl
+    bx1 = max(sx, tx) + tl
+    by0 = min(sy, ty) - tl
+    by1 = max(sy, ty) + tl
+    cand = np.empty(n, dtype=np.int64)
+    clean = np.empty(n, dtype=np.bool_)
+    along = np.empty(n)
+    m = 0
+    for r in range(start.shape[0]):
+        o = owner[r]
+        s0 = start[r]
+        c = count[r]
+        acc = 0.0
+        for q in range(c):
+            i = s0 + q
+            j = s0 if q == c - 1 else i + 1
+            ax = P[i, 0]
+            ay = P[i, 1]
+            bx = P[j, 0]
+            by = P[j, 1]
+            dx = bx - ax
+            dy = by - ay
+            acc += math.sqrt(dx * dx + dy * dy)
+            big = max(big, abs(ax), abs(ay))
+            lox[o] = min(lox[o], ax)
+            loy[o] = min(loy[o], ay)
+            hix[o] = max(hix[o], ax)
+            hiy[o] = max(hiy[o], ay)
+            dist[o] = min(dist[o], _pseg(tx, ty, ax, ay, dx, dy))
+            if not cross_st:
+                continue
+            if not (min(ax, bx) <= bx1 and max(ax, bx) >= bx0 and min(ay, by) <= by1 and max(ay, by) >= by0):
+                continue
+            o1 = ex * (ay - sy) - ey * (ax - sx)
+            o2 = ex * (by - sy) - ey * (bx - sx)
+            o3 = dx * (sy - ay) - dy * (sx - ax)
+            o4 = dx * (ty - ay) - dy * (tx - ax)
+            crossing = _sign(o1) * _sign(o2) <= 0.0 and _sign(o3) * _sign(o4) <= 0.0
+            if not crossing:
+                dmin = min(min(_pseg(sx, sy, ax, ay, dx, dy), _pseg(tx, ty, ax, ay, dx, dy)),
+                           min(_pseg(ax, ay, sx, sy, ex, ey), _pseg(bx, by, sx, sy, ex, ey)))
+                if not dmin <= tl:
+                    continue
+            ln = math.hypot(dx, dy)
+            den = ex * dy - ey * dx
+            t = ((ax - sx) * dy - (ay - sy) * dx) / den
+            u = ((ax - sx) * ey - (ay - sy) * ex) / den
+            sin = abs(den) / (L * ln)
+            at = t * L
+            margin = 1e-6 * ln + 2.0 * delta / max(sin, 1e-300)
+            ok = (sin > 1e-3 and math.isfinite(t) and math.isfinite(u) and u * ln > margin
+                  and (1.0 - u) * ln > margin and at > 4.0 * delta and L - at > 4.0 * delta)
+            cand[m] = i
+            clean[m] = ok
+            along[m] = at if ok else 0.0
+            m += 1
+        if index[r] == 0:
+            perim[o] = acc
+        else:
+            perim[o] += acc
+    in_box = (lox <= tx) & (tx <= hix) & (loy <= ty) & (ty <= hiy)
+    return perim, dist, in_box, big, cand[:m], clean[:m], along[:m]
+
+
+@_kernel
+def _sign(v):
+    """np.sign of a float (nan for nan)."""
+    if v > 0.0:
+        return 1.0
+    if v < 0.0:
+        return -1.0
+    return v
+
+
+@_kernel
+def _pseg(px, py, ax, ay, dx, dy):
+    """Float distance from (px, py) to the segment from (ax, ay) by (dx, dy) (as _point_segment_distances)."""
+    den = dx * dx + dy * dy
+    t = 0.0
+    if den > 0.0:
+        t = min(1.0, max(0.0, ((px - ax) * dx + (py - ay) * dy) / den))
+    return math.hypot(ax + t * dx - px, ay + t * dy - py)
+
+
+def _scene_metrics_compiled(scene: Scene, a: SceneArrays, polygons=None) -> SceneMetrics:
+    """:func:`scene_metrics` with :func:`_metrics_pass` (rings of at least one vertex each)."""
+    tol = a.tol
+    D = scene.D
+    sx, sy = scene.start
+    tx, ty = scene.goal
+    delta = max(1e3 * tol.length, 1e-7 * D)
+    perim, dist, in_box, big, cand, clean, t = _metrics_pass(
+        a.points, a.ring_start, a.ring_count, a.ring_index, a.ring_owner, a.n_obstacles, float(sx), float(sy),
+        float(tx), float(ty), tol.length, D > tol.length, delta)
+
+    def poly(i: int):
+        return polygons[i] if polygons is not None else obstacle_polygon(scene.obstacles[i])
+
+    limit = D + tol.length
+    slack = 1e-9 * (limit + float(big) + abs(tx) + abs(ty))
+    meets = dist <= limit
+    unsure = in_box | (np.abs(dist - limit) <= slack) | ~np.isfinite(dist)
+    if unsure.any():
+        T = Point(scene.goal)
+        for i in np.flatnonzero(unsure).tolist():
+            meets[i] = bool(shapely.distance(T, poly(i)) <= limit)
+    cross = [0] * a.n_obstacles
+    if len(cand):
+        seg = None
+        cown = a.ring_owner[a.vertex_ring()[cand]]
+        for i in np.unique(cown).tolist():
+            mine = cown == i
+            ti = np.sort(t[mine])
+            if clean[mine].all() and (np.diff(ti) > 4.0 * delta).all():
+                cross[i] = int(mine.sum())  # transversal crossings, well apart: 1 each
+                continue
+            seg = seg or LineString([scene.start, scene.goal])
+            p = poly(i)
+            if shapely.intersects(seg, p):
+                cross[i] = _crossings(seg, p, tol)
+    return SceneMetrics(D, tuple(perim.tolist()), tuple(meets.tolist()), tuple(cross), scene)
