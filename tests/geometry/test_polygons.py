@@ -67,3 +67,35 @@ def test_ring_neighbours_walk_each_ring_in_a_loop():
     assert nxt.tolist() == [1, 2, 3, 0, 5, 6, 4, 8, 9, 10, 11, 7]
     assert np.array_equal(prv[nxt], np.arange(12))
     assert [a.size for a in ring_neighbours([])] == [0, 0]
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from bugnav.geometry.polygons import ring_fsums  # noqa: E402
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.lists(st.floats(-1e250, 1e250, allow_nan=False) | st.sampled_from([0.0, -0.0, 1e-16, 1.0, 1e16]),
+                         max_size=30), max_size=8))
+def test_ring_fsums_is_math_fsum_bit_for_bit(groups):
+    """The compiled fsum (partials and the half-even correction) is math.fsum's, value by value:
+    cancellations, huge and tiny terms, signed zeros, empty rings."""
+    import math
+
+    values = np.array([v for g in groups for v in g], dtype=float)
+    sizes = np.array([len(g) for g in groups], dtype=np.int64)
+    first = np.cumsum(sizes) - sizes
+    got = ring_fsums(values, first, sizes).tolist()
+    assert [v.hex() for v in got] == [math.fsum(g).hex() for g in groups]
+
+
+def test_ring_fsums_on_edge_lengths_and_the_classic_cases():
+    import math
+
+    rng = np.random.default_rng(0)
+    v = rng.uniform(0, 1, 1000) * 10.0 ** rng.integers(-8, 8, 1000)
+    sizes = np.array([1, 2, 3, 10, 100, 884])
+    first = np.cumsum(sizes) - sizes
+    assert ring_fsums(v, first, sizes).tolist() == [math.fsum(v[a:a + b]) for a, b in zip(first, sizes, strict=True)]
+    assert ring_fsums(np.array([1e-16, 1.0, 1e16]), np.array([0]), np.array([3]))[0] == math.fsum([1e-16, 1.0, 1e16])

@@ -137,3 +137,24 @@ def test_ring_infos_are_made_on_first_access():
     w = World(random_scene(1))
     assert len(w.ring_info) == len(w.rings) and w.ring_info[-1] == w.ring_info[len(w.rings) - 1]
     assert w.ring_info[0:2] == [w.ring_info[0], w.ring_info[1]] and w.ring_info == list(w.ring_info)
+
+
+def test_the_compiled_and_the_numpy_construction_are_both_the_reference(monkeypatch):
+    """World's compiled passes (vertex order, edges) and its numpy fallback give the reference's bits,
+    scalar rings included; the compiled pass is the one taken when numba is there."""
+    from bugnav.world import world as W
+
+    calls = []
+    if W.HAVE_KERNEL:
+        real = W._order_pass
+        monkeypatch.setattr(W, "_order_pass", lambda *a: calls.append(1) or real(*a))
+    variants = ({}, {"duplicates": True, "closing": True}, {"angle": 2.0, "shift": (1e9, 0)})
+    scenes = [transformed(random_scene(seed, enclose=[None, "both"][seed % 2]), **kw)
+              for seed in range(6) for kw in variants]
+    scenes.append(Scene((-1, -1), (9, 9), [[(0, 0), (1, 0), (1, 0), (1, 1)], [(3, 3), (4, 3), (4, 4)], [(5, 5)]]))
+    for sc in scenes:
+        _same_as_reference(sc)
+        with monkeypatch.context() as m:
+            m.setattr(W, "HAVE_KERNEL", False)
+            _same_as_reference(sc)
+    assert bool(calls) == W.HAVE_KERNEL

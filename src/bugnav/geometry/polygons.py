@@ -10,7 +10,9 @@ k + 1 (mod n). Positive signed area means counter-clockwise. Every function here
 * :func:`strip_closing_repeat` - a final vertex repeating the first one removed (validation keeps
   every other vertex, so that it can report zero-length edges);
 * :func:`clean_ring` - closing repeats and consecutive duplicates removed (what a World stores);
-  :func:`clean_ring_indices` - the indices of the vertices it keeps.
+  :func:`clean_ring_indices` - the indices of the vertices it keeps;
+* :func:`ring_fsums` - ``math.fsum`` of each ring's values (e.g. its perimeter from the edge lengths),
+  bit for bit, in one compiled pass.
 
 >>> sq = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]])
 >>> signed_area(sq), signed_area(sq[::-1])
@@ -25,6 +27,8 @@ k + 1 (mod n). Positive signed area means counter-clockwise. Every function here
 [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0)]
 >>> clean_ring([(0, 0), (1, 0), (1, 0), (1, 1), (0, 0)], 1e-9).tolist()
 [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]
+>>> ring_fsums(np.array([0.1] * 10 + [1e16, 1.0, -1e16]), np.array([0, 10]), np.array([10, 3])).tolist()
+[1.0, 1.0]
 """
 
 from __future__ import annotations
@@ -33,6 +37,8 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
+
+from bugnav.geometry.jit import HAVE_NUMBA, jit
 
 
 def signed_area(ring) -> float:
@@ -108,3 +114,66 @@ def clean_ring_indices(points, tol: float) -> np.ndarray:
     while len(keep) > 1 and _near(points[keep[0]], points[keep[-1]], tol):
         keep.pop()
     return np.asarray(keep, dtype=np.int64)
+
+
+@jit
+def _fsum(v, lo, hi, partials):
+    """CPython's ``math.fsum`` (Shewchuk's partials, then its half-even correction) of the finite
+    values v[lo:hi]; ``partials`` is scratch space (a double sum needs at most about 40)."""
+    n = 0
+    for k in range(lo, hi):
+        x = v[k]
+        i = 0
+        for j in range(n):
+            y = partials[j]
+            if abs(x) < abs(y):
+                x, y = y, x
+            s = x + y
+            lo_ = y - (s - x)
+            if lo_ != 0.0:
+                partials[i] = lo_
+                i += 1
+            x = s
+        n = i
+        if x != 0.0:
+            partials[n] = x
+            n += 1
+    s = 0.0
+    if n > 0:
+        n -= 1
+        s = partials[n]
+        lo_ = 0.0
+        while n > 0:
+            x = s
+            n -= 1
+            y = partials[n]
+            s = x + y
+            lo_ = y - (s - x)
+            if lo_ != 0.0:
+                break
+        if n > 0 and ((lo_ < 0.0 and partials[n - 1] < 0.0) or (lo_ > 0.0 and partials[n - 1] > 0.0)):
+            y = lo_ * 2.0
+            x = s + y
+            if y == x - s:
+                s = x
+    return s
+
+
+@jit
+def _fsums(v, first, sizes):
+    out = np.empty(first.shape[0])
+    partials = np.empty(128)
+    for r in range(first.shape[0]):
+        out[r] = _fsum(v, first[r], first[r] + sizes[r], partials)
+    return out
+
+
+def ring_fsums(values: np.ndarray, first: np.ndarray, sizes: np.ndarray) -> np.ndarray:
+    """(m,) ``math.fsum(values[first[k]:first[k] + sizes[k]])`` for every ring k, bit for bit (compiled
+    when numba is there and every value is finite, else ``math.fsum`` itself)."""
+    v = np.ascontiguousarray(values, dtype=np.float64)
+    if HAVE_NUMBA and np.isfinite(v).all() and float(np.abs(v).max(initial=0.0)) < 1e300:
+        return _fsums(v, np.ascontiguousarray(first, dtype=np.int64), np.ascontiguousarray(sizes, dtype=np.int64))
+    vals = v.tolist()
+    return np.array([math.fsum(vals[a:a + b]) for a, b in zip(np.asarray(first).tolist(),
+                                                              np.asarray(sizes).tolist(), strict=True)], dtype=float)

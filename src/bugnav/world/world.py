@@ -22,8 +22,9 @@ from functools import cached_property
 
 import numpy as np
 
-from bugnav.geometry.contact import ContactIndex, first_contact_all
-from bugnav.geometry.polygons import clean_ring_indices, ring_neighbours, signed_area
+from bugnav.geometry.contact import HAVE_KERNEL, ContactIndex, first_contact_all
+from bugnav.geometry.jit import numba
+from bugnav.geometry.polygons import clean_ring_indices, ring_fsums, ring_neighbours, signed_area
 from bugnav.world.arrays import SceneArrays
 from bugnav.world.scene import Point, Scene
 
@@ -46,6 +47,12 @@ def _world_order(a: SceneArrays) -> tuple[np.ndarray, np.ndarray]:
     n_rings = len(start)
     if n_rings == 0:
         return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    hole = a.ring_index > 0
+    if HAVE_KERNEL:  # the same decisions in one compiled pass (_order_pass)
+        fwd, scalar = _order_pass(np.ascontiguousarray(pts, dtype=np.float64), start, count, hole, tl)
+        if not scalar.any():
+            return fwd, count.copy()
+        return _splice_scalar_rings(pts, start, count, hole, tl, fwd, scalar)
     rid = a.vertex_ring()
     last = start + count - 1
     # consecutive vertices (no wrap) and the closing pair (last, first) of each ring
@@ -69,8 +76,19 @@ def _world_order(a: SceneArrays) -> tuple[np.ndarray, np.ndarray]:
     else:
         area2 = size = np.zeros(n_rings)
     scalar |= ~(np.abs(area2) > 1e-8 * size)  # the sign could differ from signed_area's: ask it
-    hole = a.ring_index > 0
     flip = (area2 < 0) != hole
+    # fast rings: their own vertices, reversed where flipped
+    pos = np.arange(len(pts), dtype=np.int64) - start[rid]
+    fwd = np.where(flip[rid], last[rid] - pos, np.arange(len(pts), dtype=np.int64))
+    if not scalar.any():
+        return fwd, count.copy()
+    return _splice_scalar_rings(pts, start, count, hole, tl, fwd, scalar)
+
+
+def _splice_scalar_rings(pts: np.ndarray, start: np.ndarray, count: np.ndarray, hole: np.ndarray, tl: float,
+                         fwd: np.ndarray, scalar: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """_world_order's result: ``fwd`` (every ring's own vertices, reversed where flipped) with the
+    ``scalar`` rings cleaned and oriented by the scalar functions instead."""
     sizes = count.copy()
     pieces: dict[int, np.ndarray] = {}
     for k in np.flatnonzero(scalar).tolist():
@@ -81,12 +99,7 @@ def _world_order(a: SceneArrays) -> tuple[np.ndarray, np.ndarray]:
         rev = (signed_area(ring) < 0) != bool(hole[k])
         pieces[k] = lo + (keep[::-1] if rev else keep)
         sizes[k] = len(keep)
-    # fast rings: their own vertices, reversed where flipped
-    pos = np.arange(len(pts), dtype=np.int64) - start[rid]
-    fwd = np.where(flip[rid], last[rid] - pos, np.arange(len(pts), dtype=np.int64))
-    if not pieces:
-        return fwd, sizes
-    take = ~scalar[rid]
+    take = ~np.repeat(scalar, count)
     out = []
     bounds = np.append(start, len(pts)).tolist()
     k0 = 0
@@ -96,6 +109,74 @@ def _world_order(a: SceneArrays) -> tuple[np.ndarray, np.ndarray]:
         k0 = k + 1
     out.append(fwd[bounds[k0]:][take[bounds[k0]:]])
     return np.concatenate(out).astype(np.int64), sizes
+
+
+def _kernel(f):
+    return numba.njit(cache=True, error_model="numpy")(f) if HAVE_KERNEL else f
+
+
+@_kernel
+def _order_pass(pts, start, count, hole, tl):
+    """_world_order's vectorised decisions, ring by ring with the same float expressions: the forward
+    (or reversed, where the ring must be flipped) vertex order, and the rings for the scalar functions."""
+    n_rings = start.shape[0]
+    near = tl * (1.0 + 1e-9)
+    scalar = np.zeros(n_rings, dtype=np.bool_)
+    fwd = np.empty(pts.shape[0], dtype=np.int64)
+    for r in range(n_rings):
+        s0 = start[r]
+        c = count[r]
+        if c < 3:
+            scalar[r] = True
+        if c == 0:
+            continue
+        fx = pts[s0, 0]
+        fy = pts[s0, 1]
+        area2 = 0.0
+        size = 0.0
+        for q in range(c - 1):
+            i = s0 + q
+            if math.hypot(pts[i + 1, 0] - pts[i, 0], pts[i + 1, 1] - pts[i, 1]) <= near:
+                scalar[r] = True
+            t1 = (pts[i, 0] - fx) * (pts[i + 1, 1] - fy)
+            t2 = (pts[i + 1, 0] - fx) * (pts[i, 1] - fy)
+            area2 += t1 - t2
+            size += abs(t1) + abs(t2)
+        last = s0 + c - 1
+        if math.hypot(pts[last, 0] - fx, pts[last, 1] - fy) <= near:
+            scalar[r] = True
+        if not abs(area2) > 1e-8 * size:
+            scalar[r] = True
+        flip = (area2 < 0.0) != hole[r]
+        for q in range(c):
+            fwd[s0 + q] = last - q if flip else s0 + q
+    return fwd, scalar
+
+
+@_kernel
+def _edges_pass(ring_pts, sizes):
+    """For rings stored one after the other: the (E, 4) edges, each vertex's previous vertex, each
+    edge's ring and each ring's first edge."""
+    n = ring_pts.shape[0]
+    edges = np.empty((n, 4))
+    prev = np.empty(n, dtype=np.int64)
+    edge_ring = np.empty(n, dtype=np.int64)
+    first = np.empty(sizes.shape[0], dtype=np.int64)
+    s0 = 0
+    for r in range(sizes.shape[0]):
+        c = sizes[r]
+        first[r] = s0
+        for q in range(c):
+            i = s0 + q
+            j = s0 if q == c - 1 else i + 1
+            edges[i, 0] = ring_pts[i, 0]
+            edges[i, 1] = ring_pts[i, 1]
+            edges[i, 2] = ring_pts[j, 0]
+            edges[i, 3] = ring_pts[j, 1]
+            prev[i] = s0 + c - 1 if q == 0 else i - 1
+            edge_ring[i] = r
+        s0 += c
+    return edges, prev, edge_ring, first
 
 
 @dataclass(frozen=True)
@@ -171,12 +252,15 @@ class World:
         idx, sizes = _world_order(a)  # the kept vertices of every ring, interior on the left
         ring_pts = a.points[idx]
         n_rings = len(sizes)
-        first = np.zeros(n_rings, dtype=np.int64)
-        if n_rings > 1:
-            np.cumsum(sizes[:-1], out=first[1:])
-        nxt, prev = ring_neighbours(sizes)
-        self.edges = np.hstack([ring_pts, ring_pts[nxt]]) if len(ring_pts) else np.zeros((0, 4))
-        self.edge_ring = np.repeat(np.arange(n_rings, dtype=np.int64), sizes)
+        if HAVE_KERNEL and len(ring_pts):
+            self.edges, prev, self.edge_ring, first = _edges_pass(ring_pts, sizes)
+        else:
+            first = np.zeros(n_rings, dtype=np.int64)
+            if n_rings > 1:
+                np.cumsum(sizes[:-1], out=first[1:])
+            nxt, prev = ring_neighbours(sizes)
+            self.edges = np.hstack([ring_pts, ring_pts[nxt]]) if len(ring_pts) else np.zeros((0, 4))
+            self.edge_ring = np.repeat(np.arange(n_rings, dtype=np.int64), sizes)
         self._prepare(prev)
         bounds = np.append(first, len(ring_pts)).tolist()
         lens = self.edge_len.tolist()
@@ -184,10 +268,9 @@ class World:
         hole = (a.ring_index > 0).tolist()
         self._ring_pts = ring_pts
         self._bounds = bounds
-        fsum = math.fsum
         #: per ring, its perimeter (math.fsum of its edge lengths); their fsum is total_perimeter
-        self.perimeters: list[float] = [fsum(lens[bounds[k]:bounds[k + 1]]) for k in range(n_rings)]
-        self.total_perimeter = fsum(self.perimeters)
+        self.perimeters: list[float] = ring_fsums(self.edge_len, first, sizes).tolist()
+        self.total_perimeter = math.fsum(self.perimeters)
         self._first_py = bounds[:-1]
         self._n_py = np.diff(bounds).tolist() if n_rings else []
         self.ring_info: Sequence[RingInfo] = RingInfos(owner, hole, self._first_py, self._n_py, self.perimeters)
