@@ -42,3 +42,30 @@ def test_far_from_the_origin_the_float_spacing_sets_the_tolerance():
     a = SceneArrays.of(Scene((1e9, 1e9), (1e9 + 10, 1e9), [[(1e9 + 4, 1e9 - 1), (1e9 + 6, 1e9 - 1),
                                                                 (1e9 + 5, 1e9 + 1)]]))
     assert a.tol.length == Tolerance.for_points([(1e9, 1e9), (1e9 + 10, 1e9)]).length > 1e-10 * 10
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(variant_scenes())
+def test_the_extent_is_the_list_rules(scene):
+    """finite, scale and magnitude (compiled pass) are what Tolerance.for_points reads from the points."""
+    a = SceneArrays.of(scene)
+    pts = scene.points()
+    assert a.finite == all(math.isfinite(v) for p in pts for v in p)
+    if a.finite:
+        xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+        assert a.scale == max(1.0, math.hypot(max(xs) - min(xs), max(ys) - min(ys)))
+        assert a.magnitude == max(abs(v) for v in xs + ys)
+
+
+def test_non_finite_points_anywhere_are_seen():
+    for bad in ((math.nan, 0.0), (0.0, math.inf), (-math.inf, 1.0)):
+        for where in ("start", "goal", "vertex"):
+            S, T, ring = (0.0, 0.0), (5.0, 0.0), [(1.0, 1.0), (2.0, 1.0), (2.0, 2.0)]
+            if where == "start":
+                S = bad
+            elif where == "goal":
+                T = bad
+            else:
+                ring[1] = bad
+            a = SceneArrays.of(Scene(S, T, [ring]))
+            assert not a.finite and a.tol == Tolerance.for_points([S, T, *ring])

@@ -24,6 +24,7 @@ from itertools import chain
 
 import numpy as np
 
+from bugnav.geometry.jit import HAVE_NUMBA, jit
 from bugnav.geometry.tolerance import Tolerance
 from bugnav.types import Point
 from bugnav.world.scene import Scene
@@ -31,18 +32,53 @@ from bugnav.world.scene import Scene
 __all__ = ["SceneArrays", "tolerance_of"]
 
 
+@jit
+def _extent_pass(pts, sx, sy, tx, ty):
+    """(all finite, min x, min y, max x, max y, max |coordinate|) over S, T and the points."""
+    finite = math.isfinite(sx) and math.isfinite(sy) and math.isfinite(tx) and math.isfinite(ty)
+    lox = min(sx, tx)
+    hix = max(sx, tx)
+    loy = min(sy, ty)
+    hiy = max(sy, ty)
+    mag = max(max(abs(sx), abs(sy)), max(abs(tx), abs(ty)))
+    for i in range(pts.shape[0]):
+        x = pts[i, 0]
+        y = pts[i, 1]
+        if not (math.isfinite(x) and math.isfinite(y)):
+            finite = False
+        lox = min(lox, x)
+        hix = max(hix, x)
+        loy = min(loy, y)
+        hiy = max(hiy, y)
+        mag = max(mag, max(abs(x), abs(y)))
+    return finite, lox, loy, hix, hiy, mag
+
+
+def _extent(start: Point, goal: Point, pts: np.ndarray) -> tuple[bool, float, float]:
+    """(finite, scale, magnitude) of S, T and ``pts`` as Tolerance.for_points reads them (scale: the
+    larger of 1 and the box's diagonal; magnitude: the largest |coordinate|); NaN where not finite."""
+    if HAVE_NUMBA:
+        finite, lox, loy, hix, hiy, mag = _extent_pass(pts, float(start[0]), float(start[1]), float(goal[0]),
+                                                       float(goal[1]))
+        if not finite:
+            return False, math.nan, math.nan
+    else:
+        ends = np.array([start, goal], dtype=np.float64)
+        if not (np.isfinite(pts).all() and np.isfinite(ends).all()):
+            return False, math.nan, math.nan
+        allp = np.concatenate([ends, pts]) if len(pts) else ends
+        (lox, loy), (hix, hiy) = allp.min(axis=0).tolist(), allp.max(axis=0).tolist()
+        mag = float(np.abs(allp).max())
+    return True, max(1.0, math.hypot(float(hix) - float(lox), float(hiy) - float(loy))), float(mag)
+
+
 def tolerance_of(start: Point, goal: Point, points: np.ndarray) -> Tolerance:
     """``Tolerance.for_points([start, goal, *points])``, bit for bit, from an (N, 2) float array."""
-    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    ends = np.array([start, goal], dtype=np.float64)
-    if not (np.isfinite(pts).all() and np.isfinite(ends).all()):  # non-finite: the list rule decides
-        return Tolerance.for_points([start, goal, *map(tuple, pts.tolist())])
-    allp = np.concatenate([ends, pts]) if len(pts) else ends
-    lo = allp.min(axis=0)
-    hi = allp.max(axis=0)
-    scale = max(1.0, math.hypot(float(hi[0]) - float(lo[0]), float(hi[1]) - float(lo[1])))
-    magnitude = float(np.abs(allp).max())
-    return Tolerance.from_extent(scale, magnitude)
+    pts = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
+    finite, scale, magnitude = _extent(start, goal, pts)
+    if finite:
+        return Tolerance.from_extent(scale, magnitude)
+    return Tolerance.for_points([start, goal, *map(tuple, pts.tolist())])  # non-finite: the list rule decides
 
 
 @dataclass(frozen=True, eq=False)
@@ -56,23 +92,36 @@ class SceneArrays:
     ring_index: np.ndarray
     n_obstacles: int
     tol: Tolerance
+    #: every coordinate of S, T and the vertices is finite; if so, ``scale`` (the larger of 1 and the
+    #: diagonal of their box) and ``magnitude`` (their largest |coordinate|), from which ``tol`` is made
+    finite: bool = True
+    scale: float = math.nan
+    magnitude: float = math.nan
 
     @staticmethod
     def of(scene: Scene) -> SceneArrays:
-        rings = [r for o in scene.obstacles for r in o.rings]
+        obs = scene.obstacles
+        n_obs = len(obs)
+        if any(o.holes for o in obs):
+            rings = [r for o in obs for r in o.rings]
+            owner = np.repeat(np.arange(n_obs, dtype=np.int64),
+                              np.fromiter((1 + len(o.holes) for o in obs), dtype=np.int64, count=n_obs))
+            index = np.arange(len(rings), dtype=np.int64) - start_of_owner(owner)
+        else:  # shells only: ring k is obstacle k's
+            rings = [o.shell for o in obs]
+            owner = np.arange(n_obs, dtype=np.int64)
+            index = np.zeros(n_obs, dtype=np.int64)
         count = np.fromiter(map(len, rings), dtype=np.int64, count=len(rings))
-        owner = np.repeat(np.arange(len(scene.obstacles), dtype=np.int64),
-                          np.fromiter((1 + len(o.holes) for o in scene.obstacles), dtype=np.int64,
-                                      count=len(scene.obstacles)))
         start = np.zeros(len(rings), dtype=np.int64)
         if len(rings) > 1:
             np.cumsum(count[:-1], out=start[1:])
-        index = np.arange(len(rings), dtype=np.int64) - start_of_owner(owner)
         n = int(count.sum())
         pts = (np.fromiter(chain.from_iterable(chain.from_iterable(rings)), dtype=np.float64, count=2 * n)
                .reshape(n, 2) if n else np.zeros((0, 2)))
-        return SceneArrays(pts, start, count, owner, index, len(scene.obstacles),
-                           tolerance_of(scene.start, scene.goal, pts))
+        finite, scale, magnitude = _extent(scene.start, scene.goal, pts)
+        tol = (Tolerance.from_extent(scale, magnitude) if finite
+               else Tolerance.for_points([scene.start, scene.goal, *map(tuple, pts.tolist())]))
+        return SceneArrays(pts, start, count, owner, index, n_obs, tol, finite, scale, magnitude)
 
     def vertex_ring(self) -> np.ndarray:
         """(N,) the ring of every vertex."""

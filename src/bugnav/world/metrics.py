@@ -299,8 +299,8 @@ def _kernel(f):
 @_kernel
 def _metrics_pass(P, start, count, index, owner, n_obs, sx, sy, tx, ty, tl, cross_st, delta):
     """Per obstacle: perimeter (GEOS's order), float distance from T, whether its box holds T; the
-    largest |coordinate|; and the edges near ST (``cross_st``) with whether each crosses it cleanly
-    and where (see _segments_near and _clean_crossings)."""
+    largest |coordinate|; and (``cross_st``) its crossings with ST where the edges near ST (see
+    _segments_near) all cross it cleanly and well apart (_clean_crossings), else -1."""
     n = P.shape[0]
     perim = np.zeros(n_obs)
     dist = np.full(n_obs, np.inf)
@@ -320,8 +320,10 @@ def _metrics_pass(P, start, count, index, owner, n_obs, sx, sy, tx, ty, tl, cros
     clean = np.empty(n, dtype=np.bool_)
     along = np.empty(n)
     m = 0
+    owner_of = np.empty(n, dtype=np.int64)  # the obstacle of every vertex
     for r in range(start.shape[0]):
         o = owner[r]
+        owner_of[start[r]:start[r] + count[r]] = o
         s0 = start[r]
         c = count[r]
         acc = 0.0
@@ -373,7 +375,25 @@ def _metrics_pass(P, start, count, index, owner, n_obs, sx, sy, tx, ty, tl, cros
         else:
             perim[o] += acc
     in_box = (lox <= tx) & (tx <= hix) & (loy <= ty) & (ty <= hiy)
-    return perim, dist, in_box, big, cand[:m], clean[:m], along[:m]
+    # per obstacle (its candidate edges are consecutive): the number of clean crossings if all of its
+    # candidates cross cleanly and well apart (sorted along ST), else -1 (shapely decides)
+    cross = np.zeros(n_obs, dtype=np.int64)
+    k = 0
+    while k < m:
+        o = owner_of[cand[k]]
+        e = k
+        ok = True
+        while e < m and owner_of[cand[e]] == o:
+            ok = ok and clean[e]
+            e += 1
+        if ok:
+            ts = np.sort(along[k:e])
+            for q in range(e - k - 1):
+                if not ts[q + 1] - ts[q] > 4.0 * delta:
+                    ok = False
+        cross[o] = e - k if ok else -1
+        k = e
+    return perim, dist, in_box, big, cross
 
 
 @_kernel
@@ -403,7 +423,7 @@ def _scene_metrics_compiled(scene: Scene, a: SceneArrays, polygons=None) -> Scen
     sx, sy = scene.start
     tx, ty = scene.goal
     delta = max(1e3 * tol.length, 1e-7 * D)
-    perim, dist, in_box, big, cand, clean, t = _metrics_pass(
+    perim, dist, in_box, big, fast_cross = _metrics_pass(
         a.points, a.ring_start, a.ring_count, a.ring_index, a.ring_owner, a.n_obstacles, float(sx), float(sy),
         float(tx), float(ty), tol.length, D > tol.length, delta)
 
@@ -418,18 +438,10 @@ def _scene_metrics_compiled(scene: Scene, a: SceneArrays, polygons=None) -> Scen
         T = Point(scene.goal)
         for i in np.flatnonzero(unsure).tolist():
             meets[i] = bool(shapely.distance(T, poly(i)) <= limit)
-    cross = [0] * a.n_obstacles
-    if len(cand):
-        seg = None
-        cown = a.ring_owner[a.vertex_ring()[cand]]
-        for i in np.unique(cown).tolist():
-            mine = cown == i
-            ti = np.sort(t[mine])
-            if clean[mine].all() and (np.diff(ti) > 4.0 * delta).all():
-                cross[i] = int(mine.sum())  # transversal crossings, well apart: 1 each
-                continue
-            seg = seg or LineString([scene.start, scene.goal])
-            p = poly(i)
-            if shapely.intersects(seg, p):
-                cross[i] = _crossings(seg, p, tol)
+    cross = fast_cross.tolist()  # transversal crossings, well apart: 1 each
+    seg = None
+    for i in np.flatnonzero(fast_cross < 0).tolist():
+        seg = seg or LineString([scene.start, scene.goal])
+        p = poly(i)
+        cross[i] = _crossings(seg, p, tol) if shapely.intersects(seg, p) else 0
     return SceneMetrics(D, tuple(perim.tolist()), tuple(meets.tolist()), tuple(cross), scene)

@@ -514,8 +514,10 @@ def scene_polygons_checked(scene: Scene, source: str = "<scene>", *, max_vertice
     try:
         _check_count(scene, limit, arrays)
         a = SceneArrays.of(scene) if arrays is None else arrays
-        _check_finite(scene, a)
-        _check_range(scene, a)
+        if not (a.finite and a.magnitude <= MAX_COORDINATE
+                and a.magnitude <= (1.0 - 1e-12) * MAX_OFFSET_RATIO * a.scale):  # else ask the checks
+            _check_finite(scene, a)
+            _check_range(scene, a)
         tol = a.tol
         if FAST_CERTIFICATE and _HAVE_NUMBA and len(a.points) >= max(3, GRID_MIN_VERTICES) and fast_certifies(scene, a):
             return None, False  # valid (certified in one compiled pass, see "The fast certificate" below)
