@@ -125,3 +125,22 @@ def test_the_grid_is_small_for_many_small_far_apart_edges():
     idx = contact.ContactIndex(far, 1e-4)
     nx, ny = idx.shape
     assert nx * ny <= 4096 * 4096 and idx.cstart[-1] >= len(far)
+
+
+@pytest.mark.skipif(not contact.HAVE_KERNEL, reason="the compiled build needs numba")
+def test_the_compiled_build_is_the_numpy_grid(monkeypatch):
+    """ContactIndex's one-pass build gives the grid (origin, cell, shape) and the cell lists that the
+    numpy construction gives, on random, hard and far-shifted worlds."""
+    from tests.scene_variants import transformed
+    from tests.strategies import random_hard_scene
+
+    for seed in range(12):
+        for sc in (random_scene(seed, enclose="both"), random_hard_scene(seed),
+                   transformed(random_scene(seed), scale=1e-4, shift=(1e7, -1e7), angle=0.3)):
+            w = World(sc)
+            fast = contact.ContactIndex(w.edges, w.tol.length)
+            with monkeypatch.context() as m:
+                m.setattr(contact, "HAVE_KERNEL", False)
+                slow = contact.ContactIndex(w.edges, w.tol.length)
+            assert fast.grid.tolist() == slow.grid.tolist() and fast.shape == slow.shape
+            assert fast.cstart.tolist() == slow.cstart.tolist() and fast.cseg.tolist() == slow.cseg.tolist()

@@ -28,7 +28,7 @@ import os
 
 import numpy as np
 
-from bugnav.geometry.grid import register_segments, slab_cols, slab_rows
+from bugnav.geometry.grid import _register_cells, register_segments, slab_cols, slab_rows
 from bugnav.geometry.jit import HAVE_NUMBA, numba
 
 __all__ = ["ContactIndex", "first_contact_all", "HAVE_KERNEL"]
@@ -152,6 +152,38 @@ def _query(px, py, qx, qy, dx, dy, dist, ang, tl, tang, edges, edge_len, vert_ou
     return 0, -1, math.inf, 0.0
 
 
+@_kernel
+def _build(e, pad):
+    """ContactIndex's grid (origin, cell side, columns, rows) and CSR lists, as __init__ computes them."""
+    n = e.shape[0]
+    lox = min(e[:, 0].min(), e[:, 2].min())
+    loy = min(e[:, 1].min(), e[:, 3].min())
+    hix = max(e[:, 0].max(), e[:, 2].max())
+    hiy = max(e[:, 1].max(), e[:, 3].max())
+    gx0 = lox - pad
+    gy0 = loy - pad
+    spx = hix + pad - gx0
+    spy = hiy + pad - gy0
+    length = np.empty(n)
+    for i in range(n):
+        length[i] = np.hypot(e[i, 2] - e[i, 0], e[i, 3] - e[i, 1])
+    cs = max(max(2.0 * np.median(length), math.sqrt(spx * spy / (4.0 * max(n, 1)))),
+             max(max(spx, spy) / 4096.0, 8.0 * pad))
+    nx = max(1, int(math.ceil(spx / cs)))
+    ny = max(1, int(math.ceil(spy / cs)))
+    keep = np.arange(n)
+    counts = np.zeros(nx * ny, dtype=np.int64)
+    _register_cells(e, keep, gx0, gy0, cs, nx, ny, pad, counts, False, np.zeros(0, dtype=np.int64))
+    cstart = np.zeros(nx * ny + 1, dtype=np.int64)
+    for c in range(nx * ny):
+        cstart[c + 1] = cstart[c] + counts[c]
+    cseg = np.zeros(cstart[-1], dtype=np.int64)
+    nexts = cstart[:-1].copy()
+    _register_cells(e, keep, gx0, gy0, cs, nx, ny, pad, nexts, True, cseg)
+    grid = np.array([gx0, gy0, cs, float(nx), float(ny)])
+    return grid, cstart, cseg
+
+
 class ContactIndex:
     """A world's edges in a uniform grid, for :meth:`query` (see the module docstring).
 
@@ -166,6 +198,10 @@ class ContactIndex:
         self.edges = e
         n = len(e)
         pad = 2.0 * tl
+        if HAVE_KERNEL and n and np.isfinite(e).all():  # the same grid and lists in one compiled pass
+            self.grid, self.cstart, self.cseg = _build(e, pad)
+            self.shape = (int(self.grid[3]), int(self.grid[4]))
+            return
         if n == 0:
             lo = np.zeros(2)
             span = np.ones(2)
