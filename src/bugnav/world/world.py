@@ -262,8 +262,8 @@ class World:
             self.edges = np.hstack([ring_pts, ring_pts[nxt]]) if len(ring_pts) else np.zeros((0, 4))
             self.edge_ring = np.repeat(np.arange(n_rings, dtype=np.int64), sizes)
         self._prepare(prev)
-        bounds = np.append(first, len(ring_pts)).tolist()
-        lens = self.edge_len.tolist()
+        first_py = first.tolist()
+        bounds = first_py + [len(ring_pts)]
         owner = a.ring_owner.tolist()
         hole = (a.ring_index > 0).tolist()
         self._ring_pts = ring_pts
@@ -271,15 +271,32 @@ class World:
         #: per ring, its perimeter (math.fsum of its edge lengths); their fsum is total_perimeter
         self.perimeters: list[float] = ring_fsums(self.edge_len, first, sizes).tolist()
         self.total_perimeter = math.fsum(self.perimeters)
-        self._first_py = bounds[:-1]
-        self._n_py = np.diff(bounds).tolist() if n_rings else []
+        self._first_py = first_py
+        self._n_py = sizes.tolist()
         self.ring_info: Sequence[RingInfo] = RingInfos(owner, hole, self._first_py, self._n_py, self.perimeters)
-        # python-float copies for the scalar hot paths, flat (vertex k of ring r: _first_py[r] + k)
-        self._pts_py = list(zip(ring_pts[:, 0].tolist(), ring_pts[:, 1].tolist(), strict=True))
-        self._u_flat = list(zip(self.edge_u[:, 0].tolist(), self.edge_u[:, 1].tolist(), strict=True))
-        self._len_flat = lens
-        self._out_py = self.vert_out_angle.tolist()
-        self._wedge_py = self.vert_wedge.tolist()
+        # python-float copies for the scalar hot paths, flat (vertex k of ring r: _first_py[r] + k),
+        # filled ring by ring on first use (_fill: a run reads the few rings it meets)
+        e = len(ring_pts)
+        self._made = bytearray(n_rings)
+        self._x_py = [0.0] * e
+        self._y_py = [0.0] * e
+        self._ux_py = [0.0] * e
+        self._uy_py = [0.0] * e
+        self._len_flat = [0.0] * e
+        self._out_py = [0.0] * e
+        self._wedge_py = [0.0] * e
+
+    def _fill(self, ring: int) -> None:
+        """The python-float copies of ring ``ring``'s vertices, directions, lengths and wedges."""
+        a, b = self._bounds[ring], self._bounds[ring + 1]
+        self._x_py[a:b] = self._ring_pts[a:b, 0].tolist()
+        self._y_py[a:b] = self._ring_pts[a:b, 1].tolist()
+        self._ux_py[a:b] = self.edge_u[a:b, 0].tolist()
+        self._uy_py[a:b] = self.edge_u[a:b, 1].tolist()
+        self._len_flat[a:b] = self.edge_len[a:b].tolist()
+        self._out_py[a:b] = self.vert_out_angle[a:b].tolist()
+        self._wedge_py[a:b] = self.vert_wedge[a:b].tolist()
+        self._made[ring] = 1
 
     # ------------------------------------------------------------------ preparation
     def _prepare(self, prev: np.ndarray) -> None:
@@ -304,18 +321,23 @@ class World:
         return [self._ring_pts[b[k]:b[k + 1]] for k in range(len(b) - 1)]
 
     def ring_vertex(self, ring: int, k: int) -> Point:
-        return self._pts_py[self._first_py[ring] + k % self._n_py[ring]]
+        if not self._made[ring]:
+            self._fill(ring)
+        g = self._first_py[ring] + k % self._n_py[ring]
+        return (self._x_py[g], self._y_py[g])
 
     def point_of(self, bp: BoundaryPoint) -> Point:
+        if not self._made[bp.ring]:
+            self._fill(bp.ring)
         g = self._first_py[bp.ring] + bp.k % self._n_py[bp.ring]
-        x, y = self._pts_py[g]
         if bp.s == 0.0:
-            return (x, y)
-        ux, uy = self._u_flat[g]
-        return (x + bp.s * ux, y + bp.s * uy)
+            return (self._x_py[g], self._y_py[g])
+        return (self._x_py[g] + bp.s * self._ux_py[g], self._y_py[g] + bp.s * self._uy_py[g])
 
     def snap(self, ring: int, k: int, s: float) -> BoundaryPoint:
         """A boundary point on edge k at distance s, snapped to a vertex within the tolerance."""
+        if not self._made[ring]:
+            self._fill(ring)
         n = self._n_py[ring]
         k %= n
         length = self._len_flat[self._first_py[ring] + k]
@@ -326,14 +348,21 @@ class World:
         return BoundaryPoint(ring, k, s)
 
     def edge_length(self, ring: int, k: int) -> float:
+        if not self._made[ring]:
+            self._fill(ring)
         return self._len_flat[self._first_py[ring] + k % self._n_py[ring]]
 
     def edge_dir(self, ring: int, k: int) -> tuple[float, float]:
-        return self._u_flat[self._first_py[ring] + k % self._n_py[ring]]
+        if not self._made[ring]:
+            self._fill(ring)
+        g = self._first_py[ring] + k % self._n_py[ring]
+        return (self._ux_py[g], self._uy_py[g])
 
     # ------------------------------------------------------------------ local tests
     def vertex_blocks(self, ring: int, k: int, dx: float, dy: float) -> bool:
         """True if direction (dx, dy) from vertex k of ring points strictly into the interior."""
+        if not self._made[ring]:
+            self._fill(ring)
         g = self._first_py[ring] + (k % self._n_py[ring])
         if dx == 0.0 and dy == 0.0:
             return False
@@ -344,16 +373,19 @@ class World:
     def edge_blocks(self, ring: int, k: int, qx: float, qy: float) -> bool:
         """True if, from an interior point of edge k, the direction toward q enters the interior
         (q lies strictly on the interior side of the edge's line)."""
+        if not self._made[ring]:
+            self._fill(ring)
         g = self._first_py[ring] + k % self._n_py[ring]
-        x, y = self._pts_py[g]
-        ux, uy = self._u_flat[g]
-        return ux * (qy - y) - uy * (qx - x) > self.tol.length
+        return self._ux_py[g] * (qy - self._y_py[g]) - self._uy_py[g] * (qx - self._x_py[g]) > self.tol.length
 
     def blocked(self, bp: BoundaryPoint, dx: float, dy: float) -> bool:
         """Does motion from boundary point ``bp`` in direction (dx, dy) enter the obstacle?"""
         if bp.s == 0.0:
             return self.vertex_blocks(bp.ring, bp.k, dx, dy)
-        ux, uy = self._u_flat[self._first_py[bp.ring] + bp.k % self._n_py[bp.ring]]
+        if not self._made[bp.ring]:
+            self._fill(bp.ring)
+        g = self._first_py[bp.ring] + bp.k % self._n_py[bp.ring]
+        ux, uy = self._ux_py[g], self._uy_py[g]
         n = math.hypot(dx, dy)
         if n == 0.0:
             return False
