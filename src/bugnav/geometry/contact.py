@@ -28,7 +28,7 @@ import os
 
 import numpy as np
 
-from bugnav.geometry.grid import _register_cells, register_segments, slab_cols, slab_rows
+from bugnav.geometry.grid import register_once, register_segments, slab_cols, slab_rows
 from bugnav.geometry.jit import HAVE_NUMBA, numba
 
 __all__ = ["ContactIndex", "first_contact_all", "HAVE_KERNEL"]
@@ -171,15 +171,7 @@ def _build(e, pad):
              max(max(spx, spy) / 4096.0, 8.0 * pad))
     nx = max(1, int(math.ceil(spx / cs)))
     ny = max(1, int(math.ceil(spy / cs)))
-    keep = np.arange(n)
-    counts = np.zeros(nx * ny, dtype=np.int64)
-    _register_cells(e, keep, gx0, gy0, cs, nx, ny, pad, counts, False, np.zeros(0, dtype=np.int64))
-    cstart = np.zeros(nx * ny + 1, dtype=np.int64)
-    for c in range(nx * ny):
-        cstart[c + 1] = cstart[c] + counts[c]
-    cseg = np.zeros(cstart[-1], dtype=np.int64)
-    nexts = cstart[:-1].copy()
-    _register_cells(e, keep, gx0, gy0, cs, nx, ny, pad, nexts, True, cseg)
+    cstart, cseg = register_once(e, np.arange(n), gx0, gy0, cs, nx, ny, pad)
     grid = np.array([gx0, gy0, cs, float(nx), float(ny)])
     return grid, cstart, cseg
 

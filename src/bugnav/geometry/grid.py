@@ -43,13 +43,10 @@ def register_segments(edges: np.ndarray, keep: np.ndarray, gx0: float, gy0: floa
     ``edges`` is (E, 4) ``[x0, y0, x1, y1]``; only the rows ``keep`` (increasing indices) are listed,
     each in every cell the segment widened by ``pad`` meets (clipped to the grid).
     """
-    if HAVE_NUMBA and len(keep) and np.isfinite(edges).all():  # the same lists, two compiled passes
+    if HAVE_NUMBA and len(keep) and np.isfinite(edges).all():  # the same lists, compiled (register_once)
         e = np.ascontiguousarray(edges, dtype=np.float64)
         k = np.ascontiguousarray(keep, dtype=np.int64)
-        counts = _register_count(e, k, gx0, gy0, cs, nx, ny, pad)
-        cstart = np.zeros(nx * ny + 1, dtype=np.int64)
-        np.cumsum(counts, out=cstart[1:])
-        return cstart, _register_fill(e, k, gx0, gy0, cs, nx, ny, pad, cstart)
+        return register_once(e, k, float(gx0), float(gy0), float(cs), int(nx), int(ny), float(pad))
     x0, y0, x1, y1 = edges[:, 0], edges[:, 1], edges[:, 2], edges[:, 3]
     ex, ey = x1 - x0, y1 - y0
     xmin, xmax = np.minimum(x0, x1), np.maximum(x0, x1)
@@ -90,10 +87,15 @@ def register_segments(edges: np.ndarray, keep: np.ndarray, gx0: float, gy0: floa
 
 
 @jit
-def _register_cells(e, k, gx0, gy0, cs, nx, ny, pad, counts, fill, out):
-    """register_segments' cells, edge after edge in ``k``'s order, with its float expressions: count
-    them (``counts[cell] += 1``) or, with ``fill`` (the next free slot of every cell), list them."""
+def register_once(e, k, gx0, gy0, cs, nx, ny, pad):
+    """register_segments' CSR lists, compiled, with the numpy version's float expressions, in one pass
+    (the cells of every edge kept in a buffer, then placed by a counting sort): the same lists."""
     inv = 1.0 / cs
+    cap = max(16, 4 * len(k))
+    buf = np.empty(cap, dtype=np.int64)  # cell of each (edge, cell) entry, edge after edge
+    own = np.empty(cap, dtype=np.int64)
+    counts = np.zeros(nx * ny, dtype=np.int64)
+    m = 0
     for p in range(len(k)):
         j = k[p]
         x0, y0, x1, y1 = e[j, 0], e[j, 1], e[j, 2], e[j, 3]
@@ -119,27 +121,29 @@ def _register_cells(e, k, gx0, gy0, cs, nx, ny, pad, counts, fill, out):
             iya = int(min(max(math.floor((lo - gy0) * inv), 0.0), ny - 1.0))
             iyb = int(min(max(math.floor((hi - gy0) * inv), 0.0), ny - 1.0))
             for row in range(iya, iyb + 1):
+                if m == cap:
+                    cap *= 2
+                    nb = np.empty(cap, dtype=np.int64)
+                    nb[:m] = buf[:m]
+                    buf = nb
+                    no = np.empty(cap, dtype=np.int64)
+                    no[:m] = own[:m]
+                    own = no
                 cell = row * nx + col
-                if fill:
-                    out[counts[cell]] = j
-                    counts[cell] += 1
-                else:
-                    counts[cell] += 1
-
-
-@jit
-def _register_count(e, k, gx0, gy0, cs, nx, ny, pad):
-    counts = np.zeros(nx * ny, dtype=np.int64)
-    _register_cells(e, k, gx0, gy0, cs, nx, ny, pad, counts, False, np.zeros(0, dtype=np.int64))
-    return counts
-
-
-@jit
-def _register_fill(e, k, gx0, gy0, cs, nx, ny, pad, cstart):
-    out = np.zeros(cstart[-1], dtype=np.int64)
+                buf[m] = cell
+                own[m] = j
+                counts[cell] += 1
+                m += 1
+    cstart = np.zeros(nx * ny + 1, dtype=np.int64)
+    for c in range(nx * ny):
+        cstart[c + 1] = cstart[c] + counts[c]
     nexts = cstart[:-1].copy()
-    _register_cells(e, k, gx0, gy0, cs, nx, ny, pad, nexts, True, out)
-    return out
+    out = np.empty(m, dtype=np.int64)
+    for q in range(m):
+        c = buf[q]
+        out[nexts[c]] = own[q]
+        nexts[c] += 1
+    return cstart, out
 
 
 class SegmentGrid:

@@ -298,7 +298,7 @@ def _kernel(f):
 
 @_kernel
 def _metrics_pass(P, start, count, index, owner, n_obs, sx, sy, tx, ty, tl, cross_st, delta):
-    """Per obstacle: perimeter (GEOS's order), float distance from T, whether its box holds T; the
+    """Per obstacle: perimeter (GEOS's order), float distance from T (a screen), whether its box holds T; the
     largest |coordinate|; and (``cross_st``) its crossings with ST where the edges near ST (see
     _segments_near) all cross it cleanly and well apart (_clean_crossings), else -1."""
     n = P.shape[0]
@@ -320,6 +320,7 @@ def _metrics_pass(P, start, count, index, owner, n_obs, sx, sy, tx, ty, tl, cros
     clean = np.empty(n, dtype=np.bool_)
     along = np.empty(n)
     m = 0
+    far = 2.0 * tl * L
     owner_of = np.empty(n, dtype=np.int64)  # the obstacle of every vertex
     for r in range(start.shape[0]):
         o = owner[r]
@@ -342,13 +343,15 @@ def _metrics_pass(P, start, count, index, owner, n_obs, sx, sy, tx, ty, tl, cros
             loy[o] = min(loy[o], ay)
             hix[o] = max(hix[o], ax)
             hiy[o] = max(hiy[o], ay)
-            dist[o] = min(dist[o], _pseg(tx, ty, ax, ay, dx, dy))
+            dist[o] = min(dist[o], _pseg2(tx, ty, ax, ay, dx, dy))
             if not cross_st:
                 continue
             if not (min(ax, bx) <= bx1 and max(ax, bx) >= bx0 and min(ay, by) <= by1 and max(ay, by) >= by0):
                 continue
             o1 = ex * (ay - sy) - ey * (ax - sx)
             o2 = ex * (by - sy) - ey * (bx - sx)
+            if (o1 > far and o2 > far) or (o1 < -far and o2 < -far):
+                continue  # both ends over 2 tol from the line ST (the float error is far below): not near
             o3 = dx * (sy - ay) - dy * (sx - ax)
             o4 = dx * (ty - ay) - dy * (tx - ax)
             crossing = _sign(o1) * _sign(o2) <= 0.0 and _sign(o3) * _sign(o4) <= 0.0
@@ -374,6 +377,7 @@ def _metrics_pass(P, start, count, index, owner, n_obs, sx, sy, tx, ty, tl, cros
             perim[o] = acc
         else:
             perim[o] += acc
+    dist = np.sqrt(dist)
     in_box = (lox <= tx) & (tx <= hix) & (loy <= ty) & (ty <= hiy)
     # per obstacle (its candidate edges are consecutive): the number of clean crossings if all of its
     # candidates cross cleanly and well apart (sorted along ST), else -1 (shapely decides)
@@ -404,6 +408,18 @@ def _sign(v):
     if v < 0.0:
         return -1.0
     return v
+
+
+@_kernel
+def _pseg2(px, py, ax, ay, dx, dy):
+    """The square of _pseg (its float distances from T are only screened, with a margin)."""
+    den = dx * dx + dy * dy
+    t = 0.0
+    if den > 0.0:
+        t = min(1.0, max(0.0, ((px - ax) * dx + (py - ay) * dy) / den))
+    ex = ax + t * dx - px
+    ey = ay + t * dy - py
+    return ex * ex + ey * ey
 
 
 @_kernel

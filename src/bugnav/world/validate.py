@@ -38,7 +38,7 @@ from shapely.geometry import LinearRing, Point, Polygon
 from shapely.validation import explain_validity
 
 from bugnav.errors import SceneError
-from bugnav.geometry.grid import _register_cells
+from bugnav.geometry.grid import register_once
 from bugnav.geometry.polygons import ring_neighbours, strip_closing_repeat
 from bugnav.geometry.tolerance import MAX_COORDINATE, MAX_FLOAT_TOL, MAX_OFFSET_RATIO, Tolerance
 from bugnav.world.arrays import SceneArrays
@@ -916,6 +916,7 @@ def vertices_apart(P, near):
 def cells_apart(cstart, cseg, P, nxt, near):
     """grid_certifies' test in one loop: every pair of segments sharing a cell that are not neighbours
     on one ring is farther apart than ``near`` (segment i is P[i]-P[nxt[i]])."""
+    far = near * (1.0 + 1e-9)
     for c in range(len(cstart) - 1):
         for u in range(cstart[c], cstart[c + 1]):
             i = cseg[u]
@@ -924,6 +925,13 @@ def cells_apart(cstart, cseg, P, nxt, near):
                 j = cseg[w]
                 nj = nxt[j]
                 if ni == j or nj == i:
+                    continue
+                # boxes apart by more than `near` (with a margin far above the rounding): far apart
+                gap = max(max(min(P[j, 0], P[nj, 0]) - max(P[i, 0], P[ni, 0]),
+                              min(P[i, 0], P[ni, 0]) - max(P[j, 0], P[nj, 0])),
+                          max(min(P[j, 1], P[nj, 1]) - max(P[i, 1], P[ni, 1]),
+                              min(P[i, 1], P[ni, 1]) - max(P[j, 1], P[nj, 1])))
+                if gap > far:
                     continue
                 d = segdist(P[i, 0], P[i, 1], P[ni, 0], P[ni, 1], P[j, 0], P[j, 1], P[nj, 0], P[nj, 1])
                 if not d > near:
@@ -1082,21 +1090,13 @@ def _fast_kernel(P, start, count, owner, index, n_obs, sx, sy, tx, ty, tl, sin2,
         cs = max(cs, spx / (nx - 1))
     if ny > 1:
         cs = max(cs, spy / (ny - 1))
-    keep = np.arange(n)
-    counts = np.zeros(nx * ny, dtype=np.int64)
-    _register_cells(edges, keep, lox - near, loy - near, cs, nx, ny, near, counts, False,
-                    np.zeros(0, dtype=np.int64))
+    cstart, cseg = register_once(edges, np.arange(n), lox - near, loy - near, cs, nx, ny, near)
     pairs = 0.0
     for c in range(nx * ny):
-        pairs += counts[c] * (counts[c] - 1) // 2
+        k = cstart[c + 1] - cstart[c]
+        pairs += k * (k - 1) // 2
     if pairs > max_pairs * n:
         return False
-    cstart = np.zeros(nx * ny + 1, dtype=np.int64)
-    for c in range(nx * ny):
-        cstart[c + 1] = cstart[c] + counts[c]
-    cseg = np.zeros(cstart[-1], dtype=np.int64)
-    nexts = cstart[:-1].copy()
-    _register_cells(edges, keep, lox - near, loy - near, cs, nx, ny, near, nexts, True, cseg)
     if not cells_apart(cstart, cseg, P, nxt, near):
         return False
     # rule 4: nesting by point in polygon (no two boundaries come near each other)
@@ -1129,15 +1129,16 @@ def _fast_kernel(P, start, count, owner, index, n_obs, sx, sy, tx, ty, tl, sin2,
             if _pip(hx, hy, P, nxt, start[r2], start[r2] + count[r2]) != 0:
                 return False
             r2 += 1
-    bx0 = np.empty(n_obs)
-    bx1 = np.empty(n_obs)
-    by0 = np.empty(n_obs)
-    by1 = np.empty(n_obs)
+    bx0 = np.full(n_obs, np.inf)
+    bx1 = np.full(n_obs, -np.inf)
+    by0 = np.full(n_obs, np.inf)
+    by1 = np.full(n_obs, -np.inf)
     for o in range(n_obs):
-        bx0[o] = P[olo[o]:ohi[o], 0].min()
-        bx1[o] = P[olo[o]:ohi[o], 0].max()
-        by0[o] = P[olo[o]:ohi[o], 1].min()
-        by1[o] = P[olo[o]:ohi[o], 1].max()
+        for i in range(olo[o], ohi[o]):
+            bx0[o] = min(bx0[o], P[i, 0])
+            bx1[o] = max(bx1[o], P[i, 0])
+            by0[o] = min(by0[o], P[i, 1])
+            by1[o] = max(by1[o], P[i, 1])
     probe_x = np.empty(n_obs)
     for o in range(n_obs):
         probe_x[o] = P[olo[o], 0]
