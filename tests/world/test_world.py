@@ -152,9 +152,13 @@ def test_the_compiled_and_the_numpy_construction_are_both_the_reference(monkeypa
     scenes = [transformed(random_scene(seed, enclose=[None, "both"][seed % 2]), **kw)
               for seed in range(6) for kw in variants]
     scenes.append(Scene((-1, -1), (9, 9), [[(0, 0), (1, 0), (1, 0), (1, 1)], [(3, 3), (4, 3), (4, 4)], [(5, 5)]]))
+    names = ("edges", "edge_ring", "edge_len", "edge_u", "vert_out_angle", "vert_wedge", "edge_prev")
     for sc in scenes:
-        _same_as_reference(sc)
+        fast = _same_as_reference(sc)
         with monkeypatch.context() as m:
             m.setattr(W, "HAVE_KERNEL", False)
-            _same_as_reference(sc)
+            slow = _same_as_reference(sc)
+        for name in names:  # every array the queries read, bit for bit
+            a, b = getattr(fast, name), getattr(slow, name)
+            assert a.shape == b.shape and a.dtype == b.dtype and a.tobytes() == b.tobytes(), name
     assert bool(calls) == W.HAVE_KERNEL

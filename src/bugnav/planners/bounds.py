@@ -35,6 +35,7 @@ points per obstacle too.
 from __future__ import annotations
 
 import math
+import operator
 from collections.abc import Sequence
 from typing import Any
 
@@ -44,7 +45,9 @@ def bug1_bound(m: Any) -> float:
 
 
 def bug2_bound(m: Any) -> float:
-    return m.D + 0.5 * math.fsum(n * p for n, p in zip(m.crossings, m.perimeters, strict=True))
+    if len(m.crossings) != len(m.perimeters):
+        raise ValueError("crossings and perimeters differ in length")
+    return m.D + 0.5 * math.fsum(map(operator.mul, m.crossings, m.perimeters))
 
 
 def tangentbug_bound(m: Any) -> float:

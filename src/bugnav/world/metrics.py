@@ -14,6 +14,7 @@ import math
 import os
 from dataclasses import dataclass, field
 from functools import cached_property
+from itertools import compress
 
 import numpy as np
 import shapely
@@ -60,7 +61,9 @@ class SceneMetrics:
 
     @property
     def disc_perimeter(self) -> float:
-        return math.fsum(p for p, m in zip(self.perimeters, self.meets_disc, strict=True) if m)
+        if len(self.perimeters) != len(self.meets_disc):
+            raise ValueError("perimeters and meets_disc differ in length")
+        return math.fsum(compress(self.perimeters, self.meets_disc))
 
     @cached_property
     def local_minima(self) -> tuple[int, ...]:

@@ -154,14 +154,21 @@ def _order_pass(pts, start, count, hole, tl):
 
 
 @_kernel
-def _edges_pass(ring_pts, sizes):
-    """For rings stored one after the other: the (E, 4) edges, each vertex's previous vertex, each
-    edge's ring and each ring's first edge."""
-    n = ring_pts.shape[0]
+def _edges_pass(pts, idx, sizes):
+    """For the kept vertices ``pts[idx]``, rings one after the other: those vertices, the (E, 4) edges,
+    each vertex's previous vertex, each edge's ring, each ring's first edge, and the edge vectors
+    (dx, dy) and the reversed in-edge vectors (-dx, -dy of the previous edge) that _prepare reads."""
+    n = idx.shape[0]
+    ring_pts = np.empty((n, 2))
+    for i in range(n):
+        ring_pts[i, 0] = pts[idx[i], 0]
+        ring_pts[i, 1] = pts[idx[i], 1]
     edges = np.empty((n, 4))
     prev = np.empty(n, dtype=np.int64)
     edge_ring = np.empty(n, dtype=np.int64)
     first = np.empty(sizes.shape[0], dtype=np.int64)
+    dx = np.empty(n)
+    dy = np.empty(n)
     s0 = 0
     for r in range(sizes.shape[0]):
         c = sizes[r]
@@ -173,10 +180,17 @@ def _edges_pass(ring_pts, sizes):
             edges[i, 1] = ring_pts[i, 1]
             edges[i, 2] = ring_pts[j, 0]
             edges[i, 3] = ring_pts[j, 1]
+            dx[i] = ring_pts[j, 0] - ring_pts[i, 0]
+            dy[i] = ring_pts[j, 1] - ring_pts[i, 1]
             prev[i] = s0 + c - 1 if q == 0 else i - 1
             edge_ring[i] = r
         s0 += c
-    return edges, prev, edge_ring, first
+    bdx = np.empty(n)
+    bdy = np.empty(n)
+    for i in range(n):
+        bdx[i] = -dx[prev[i]]
+        bdy[i] = -dy[prev[i]]
+    return ring_pts, edges, prev, edge_ring, first, dx, dy, bdx, bdy
 
 
 @dataclass(frozen=True)
@@ -250,18 +264,20 @@ class World:
         a = SceneArrays.of(scene) if arrays is None else arrays
         self.tol = a.tol
         idx, sizes = _world_order(a)  # the kept vertices of every ring, interior on the left
-        ring_pts = a.points[idx]
         n_rings = len(sizes)
-        if HAVE_KERNEL and len(ring_pts):
-            self.edges, prev, self.edge_ring, first = _edges_pass(ring_pts, sizes)
+        if HAVE_KERNEL and len(idx):
+            ring_pts, self.edges, prev, self.edge_ring, first, dx, dy, bdx, bdy = _edges_pass(
+                np.ascontiguousarray(a.points, dtype=np.float64), idx, sizes)
+            self._prepare_from(prev, dx, dy, bdx, bdy)
         else:
+            ring_pts = a.points[idx]
             first = np.zeros(n_rings, dtype=np.int64)
             if n_rings > 1:
                 np.cumsum(sizes[:-1], out=first[1:])
             nxt, prev = ring_neighbours(sizes)
             self.edges = np.hstack([ring_pts, ring_pts[nxt]]) if len(ring_pts) else np.zeros((0, 4))
             self.edge_ring = np.repeat(np.arange(n_rings, dtype=np.int64), sizes)
-        self._prepare(prev)
+            self._prepare(prev)
         first_py = first.tolist()
         bounds = first_py + [len(ring_pts)]
         owner = a.ring_owner.tolist()
@@ -312,6 +328,20 @@ class World:
         self.edge_prev = prev  # rings are stored one after the other
         back = np.arctan2(-dy[prev], -dx[prev])  # direction from the vertex back along the in-edge
         self.vert_wedge = np.mod(back - self.vert_out_angle, TWO_PI)
+
+    def _prepare_from(self, prev: np.ndarray, dx: np.ndarray, dy: np.ndarray, bdx: np.ndarray,
+                      bdy: np.ndarray) -> None:
+        """:meth:`_prepare` from the edge vectors computed by _edges_pass (the same numpy calls on the
+        same floats: the same arrays)."""
+        self.edge_len = np.hypot(dx, dy)
+        u = np.empty((len(dx), 2))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            np.divide(dx, self.edge_len, out=u[:, 0])
+            np.divide(dy, self.edge_len, out=u[:, 1])
+        self.edge_u = u
+        self.vert_out_angle = np.arctan2(dy, dx)
+        self.edge_prev = prev
+        self.vert_wedge = np.mod(np.arctan2(bdy, bdx) - self.vert_out_angle, TWO_PI)
 
     # ------------------------------------------------------------------ locations
     @cached_property
