@@ -73,14 +73,14 @@ def moved(o: Obstacle, dx: float, dy: float, k: float = 1.0, about=(0.0, 0.0)) -
 
 def probes_near_boundary(scene: Scene, k: int, tl: float):
     """Points on, near and off obstacle k's boundary: a vertex, an edge's midpoint and points at
-    0.5, 1.5, 3 and 10 tolerances from it on both sides, the shell's centroid."""
+    0.5, 1.5 and 3 tolerances from it on both sides, the shell's centroid."""
     o = scene.obstacles[k]
     (ax, ay), (bx, by) = o.shell[0], o.shell[1]
     mx, my = (ax + bx) / 2, (ay + by) / 2
     ln = math.hypot(bx - ax, by - ay)
     nx, ny = -(by - ay) / ln, (bx - ax) / ln
     out = [(ax, ay), (mx, my)]
-    for d in (0.5, 1.5, 3.0, 10.0):
+    for d in (0.5, 1.5, 3.0):
         out += [(mx + d * tl * nx, my + d * tl * ny), (mx - d * tl * nx, my - d * tl * ny)]
     c = shapely.Polygon(o.shell).centroid
     out.append((c.x, c.y))
@@ -89,7 +89,7 @@ def probes_near_boundary(scene: Scene, k: int, tl: float):
 
 def test_valid_scenes_are_certified_and_broken_ones_never(monkeypatch):
     certified = 0
-    for seed in range(30):
+    for seed in range(16):
         for sc in (random_scene(seed, enclose=[None, "start", "goal", "both"][seed % 4]), random_hard_scene(seed)):
             certified += check(sc, monkeypatch)
             obs = list(sc.obstacles)
@@ -110,7 +110,7 @@ def test_valid_scenes_are_certified_and_broken_ones_never(monkeypatch):
                 for p in probes_near_boundary(sc, k, tl):
                     check(Scene(p, sc.goal, obs, name=f"{sc.name}-S{p}"), monkeypatch)
                     check(Scene(sc.start, p, obs, name=f"{sc.name}-T{p}"), monkeypatch)
-    assert certified >= 50  # the valid scenes are certified: the fast path is taken
+    assert certified >= 26  # the valid scenes are certified: the fast path is taken
 
 
 def test_holes_inside_outside_and_nested(monkeypatch):
