@@ -110,9 +110,11 @@ def data_dir() -> Path:
     return Path(env) if env else Path(__file__).resolve().parents[1].parent / "shared" / "data"
 
 
-def map_rows() -> list[list]:
+def map_rows(repeat: int = 3) -> list[list]:
     """Preparation of MovingAI maps (scenario 0 of each): the flat arrays and World, validation,
-    ground truth, metrics; one run each (seconds)."""
+    ground truth, metrics, prepare() - medians of ``repeat`` runs (seconds; validation + reachability
+    also in CPU time) - and the first validation of the process (its first map also pays numba's
+    start-up and its kernels' loads from the cache)."""
     from bugnav.io import movingai
     from bugnav.world.arrays import SceneArrays
     from bugnav.world.metrics import scene_metrics
@@ -126,14 +128,20 @@ def map_rows() -> list[list]:
         if not p.is_file():
             continue
         sc = movingai.load_movingai(p, limit=1)[0]
-        t_world, _ = _timed(lambda sc=sc: World(sc, SceneArrays.of(sc)))
-        t_val, _ = _timed(lambda sc=sc: validate_scene(sc))
-        t_reach, _ = _timed(lambda sc=sc: reachable_valid(sc))
-        t_met, _ = _timed(lambda sc=sc: scene_metrics(sc))
-        t_prep, _ = _timed(lambda sc=sc: bugnav.prepare(sc))
+        t_first, _ = _timed(lambda sc=sc: validate_scene(sc))
+        t = {k: [] for k in ("world", "val", "reach", "both", "both_cpu", "met", "prep")}
+        for _ in range(repeat):
+            t["world"].append(_timed(lambda sc=sc: World(sc, SceneArrays.of(sc)))[0])
+            t["val"].append(_timed(lambda sc=sc: validate_scene(sc))[0])
+            t["reach"].append(_timed(lambda sc=sc: reachable_valid(sc))[0])
+            t["both"].append(_timed(lambda sc=sc: (validate_scene(sc), reachable_valid(sc)), t["both_cpu"])[0])
+            t["met"].append(_timed(lambda sc=sc: scene_metrics(sc))[0])
+            t["prep"].append(_timed(lambda sc=sc: bugnav.prepare(sc))[0])
+        med = {k: statistics.median(v) for k, v in t.items()}
         verts = sum(len(r) for o in sc.obstacles for r in o.rings)
-        rows.append([name, len(sc.obstacles), verts, f"{t_world:.2f}", f"{t_val:.2f}", f"{t_reach:.3f}",
-                     f"{t_val + t_reach:.2f}", f"{t_met:.2f}", f"{t_prep:.2f}"])
+        rows.append([name, len(sc.obstacles), verts, f"{med['world']:.3f}", f"{med['val']:.3f}",
+                     f"{med['reach']:.3f}", f"{med['both']:.3f} ({med['both_cpu']:.3f} CPU)", f"{med['met']:.3f}",
+                     f"{med['prep']:.3f}", f"{t_first:.2f}"])
     return rows
 
 
@@ -184,9 +192,10 @@ def main() -> None:
     if "maps" in only:
         rows = map_rows()
         if rows:
-            print("Preparing MovingAI maps (scenario 0; seconds, one run each):")
+            print("Preparing MovingAI maps (scenario 0; seconds, medians of 3 runs; the last column is the "
+                  "process's first validation of the map, incl. numba's start-up for the first map):")
             print(table(["map", "obstacles", "vertices", "World", "validation", "reachability",
-                         "validation + reachability", "metrics", "prepare()"], rows))
+                         "validation + reachability", "metrics", "prepare()", "first validation"], rows))
             print()
     if "fields" in only:
         print("Median wall time of one run (run() incl. World preparation and bounds), 7 runs:")

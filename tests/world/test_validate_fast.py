@@ -182,3 +182,28 @@ def test_the_point_in_polygon_kernel_is_shapely_s(seed, n, px, py):
         assert got == int(shapely.contains_xy(poly, px, py))
     assert V._pip(px, py, P, nxt, 0, n) in (-1, int(shapely.contains_xy(shapely.Polygon(shell), px, py))) or \
         shapely.distance(shapely.Polygon(shell).boundary, shapely.Point(px, py)) <= 1e-9
+
+
+def test_the_real_maps_are_certified_and_agree_with_the_path_before(monkeypatch):
+    """MovingAI's 16room_000 (a frame whose hole holds 600 rooms' walls) and random512-10-0 (16 542
+    obstacles): certified in the one pass; the certified path before it (grid, shapely nesting) also
+    says valid; a copy with S moved inside an obstacle is refused by both with the same message."""
+    from bugnav.io import movingai
+    from tests.real_data import movingai_dir
+
+    d = movingai_dir()
+    for name in ("16room_000", "random512-10-0"):
+        p = d / f"{name}.map"
+        if not p.is_file():
+            pytest.skip(f"{p} not found")
+        sc = movingai.load_movingai(p, limit=1)[0]
+        assert certifies(sc), name
+        inside = shapely.Polygon(sc.obstacles[1].shell).representative_point()
+        bad = Scene((inside.x, inside.y), sc.goal, sc.obstacles, name=f"{name}-S-inside")
+        assert not certifies(bad)
+        for s in (sc, bad):
+            with monkeypatch.context() as m:
+                m.setattr(V, "FAST_CERTIFICATE", False)
+                before = verdict(s)
+            assert verdict(s) == before
+        assert verdict(sc) == "ok" and "inside obstacle" in verdict(bad)
