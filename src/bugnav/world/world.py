@@ -220,7 +220,8 @@ class RingInfos(Sequence):
             return [self[i] for i in range(*k.indices(len(self)))]
         info = self._made[k]
         if info is None:
-            info = RingInfo(*(c[k] for c in self._cols))
+            owner, hole, first, n, perimeter = self._cols
+            info = RingInfo(owner[k], hole[k], first[k], n[k], perimeter[k])
             self._made[k] = info
         return info
 
