@@ -78,7 +78,8 @@ def rtb_rows(repeat: int) -> list[list]:
                f"{med['prepare'] * 1e3:.2f}", f"{med['prepared'] * 1e3:.2f}", f"{med['loop'] * 1e3:.2f}"]
         if rtb:
             row += [f"{med['rtb'] * 1e3:.0f} ({rtb_hits} H)", f"{med['rtb'] / med['cold']:.0f}x",
-                    f"{med['rtb'] / med['prepared']:.0f}x", f"{med['rtb_cpu'] / med['cold_cpu']:.0f}x"]
+                    f"{med['rtb'] / med['prepared']:.0f}x", f"{med['cold_cpu'] * 1e3:.2f}",
+                    f"{med['rtb_cpu'] * 1e3:.0f}", f"{med['rtb_cpu'] / med['cold_cpu']:.0f}x"]
         rows.append(row)
     return rows
 
@@ -182,7 +183,7 @@ def main() -> None:
               + ("" if have_rtb() else " - RTB not installed: pip install -e '.[bench]'") + ":")
         head = ["rectangles", "edges", "bugnav result", "cold run()", "prepare()", "run(prepared)", "planner loop"]
         if have_rtb():
-            head += ["RTB Bug2", "ratio cold", "ratio prepared", "ratio cold (CPU)"]
+            head += ["RTB Bug2", "ratio cold", "ratio prepared", "cold run() CPU", "RTB CPU", "ratio cold (CPU)"]
         print(table(head, rtb_rows(args.repeat)))
         print()
     if "edges" in only:
