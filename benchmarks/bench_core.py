@@ -88,9 +88,11 @@ def edge_rows(repeat: int) -> list[list]:
     """The 300-rectangle scene with decoy squares added below it (where the run never goes): the
     same events, E growing; the planner loop with the grid index and with every edge tested."""
     rows = []
+    bugnav.run(rectangle_field(10), "bug2")  # numba's start-up and kernel loads: bench_cold.py's
     for decoys in (0, 700, 2700, 10700):
         sc = rectangle_field(300, decoys=decoys)
-        t_prep, prep = _timed(lambda sc=sc: bugnav.prepare(sc))
+        preps = [_timed(lambda sc=sc: bugnav.prepare(sc)) for _ in range(3)]
+        t_prep, prep = statistics.median(t for t, _ in preps), preps[-1][1]
         r = bugnav.run(prep, "bug2")
         loops = [bugnav.run(prep, "bug2").wall_time for _ in range(repeat)]
         indexed = prep.world.first_contact
@@ -102,7 +104,7 @@ def edge_rows(repeat: int) -> list[list]:
         assert prep.world.first_contact == indexed
         rows.append([len(prep.world.edges), f"{len(r.hit_points)} H, {len(r.path)} vertices",
                      f"{statistics.median(loops) * 1e3:.2f}", f"{statistics.median(every) * 1e3:.2f}",
-                     f"{t_prep * 1e3:.0f}"])
+                     f"{t_prep * 1e3:.1f}"])
     return rows
 
 
