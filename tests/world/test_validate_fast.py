@@ -207,3 +207,15 @@ def test_the_real_maps_are_certified_and_agree_with_the_path_before(monkeypatch)
                 before = verdict(s)
             assert verdict(s) == before
         assert verdict(sc) == "ok" and "inside obstacle" in verdict(bad)
+
+
+def test_a_spent_budget_leaves_the_verdict_to_the_paths_before(monkeypatch):
+    """The nesting checks stop at FAST_MAX_PIP_TESTS edge tests (a frame around many obstacles could
+    cost more than the paths before): no certificate then, and the same verdict."""
+    for seed in range(4):
+        sc = random_scene(seed, enclose="both")  # a frame whose hole holds S, T and the obstacles
+        assert certifies(sc), sc.name
+        with monkeypatch.context() as m:
+            m.setattr(V, "FAST_MAX_PIP_TESTS", 3)
+            assert not certifies(sc)
+            assert verdict(sc) == "ok"

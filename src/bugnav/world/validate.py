@@ -1117,6 +1117,8 @@ def _fast_kernel(P, start, count, owner, index, n_obs, sx, sy, tx, ty, tl, sin2,
         hx = P[start[r], 0]
         hy = P[start[r], 1]
         budget -= shell_end - sh
+        if budget < 0:
+            return False
         if _pip(hx, hy, P, nxt, sh, shell_end) != 1:
             return False  # not inside its shell (or too close to call)
         r2 = r + 1
