@@ -56,7 +56,8 @@ def rtb_rows(repeat: int) -> list[list]:
         prep = bugnav.prepare(sc)
         bugnav.run(prep, "bug2")  # kernels loaded: process start-up is bench_cold.py's
         r = bugnav.run(sc, "bug2")
-        t = {"cold": [], "prepared": [], "loop": [], "prepare": [], "rtb": [], "cold_cpu": [], "rtb_cpu": []}
+        t = {"cold": [], "prepared": [], "loop": [], "prepare": [], "rtb": [], "cold_cpu": [], "rtb_cpu": [],
+             "prepared_cpu": []}
         rtb_hits = None
         for k in range(repeat):
             jobs = ["cold", "prepared", "prepare"] + (["rtb"] if rtb else [])
@@ -65,7 +66,7 @@ def rtb_rows(repeat: int) -> list[list]:
                 if job == "cold":
                     t["cold"].append(_timed(lambda sc=sc: bugnav.run(sc, "bug2"), t["cold_cpu"])[0])
                 elif job == "prepared":
-                    dt, res = _timed(lambda prep=prep: bugnav.run(prep, "bug2"))
+                    dt, res = _timed(lambda prep=prep: bugnav.run(prep, "bug2"), t["prepared_cpu"])
                     t["prepared"].append(dt)
                     t["loop"].append(res.wall_time)
                 elif job == "prepare":
@@ -79,7 +80,8 @@ def rtb_rows(repeat: int) -> list[list]:
         if rtb:
             row += [f"{med['rtb'] * 1e3:.0f} ({rtb_hits} H)", f"{med['rtb'] / med['cold']:.0f}x",
                     f"{med['rtb'] / med['prepared']:.0f}x", f"{med['cold_cpu'] * 1e3:.2f}",
-                    f"{med['rtb_cpu'] * 1e3:.0f}", f"{med['rtb_cpu'] / med['cold_cpu']:.0f}x"]
+                    f"{med['rtb_cpu'] * 1e3:.0f}", f"{med['rtb_cpu'] / med['cold_cpu']:.0f}x",
+                    f"{med['rtb_cpu'] / med['prepared_cpu']:.0f}x"]
         rows.append(row)
     return rows
 
@@ -185,7 +187,8 @@ def main() -> None:
               + ("" if have_rtb() else " - RTB not installed: pip install -e '.[bench]'") + ":")
         head = ["rectangles", "edges", "bugnav result", "cold run()", "prepare()", "run(prepared)", "planner loop"]
         if have_rtb():
-            head += ["RTB Bug2", "ratio cold", "ratio prepared", "cold run() CPU", "RTB CPU", "ratio cold (CPU)"]
+            head += ["RTB Bug2", "ratio cold", "ratio prepared", "cold run() CPU", "RTB CPU", "ratio cold (CPU)",
+                     "ratio prepared (CPU)"]
         print(table(head, rtb_rows(args.repeat)))
         print()
     if "edges" in only:
