@@ -56,7 +56,8 @@ def rtb_rows(repeat: int) -> list[list]:
         prep = bugnav.prepare(sc)
         bugnav.run(prep, "bug2")  # kernels loaded: process start-up is bench_cold.py's
         r = bugnav.run(sc, "bug2")
-        t = {"cold": [], "prepared": [], "loop": [], "prepare": [], "rtb": [], "cold_cpu": [], "rtb_cpu": []}
+        t = {"cold": [], "prepared": [], "loop": [], "prepare": [], "rtb": [], "cold_cpu": [], "rtb_cpu": [],
+             "prepared_cpu": []}
         rtb_hits = None
         for k in range(repeat):
             jobs = ["cold", "prepared", "prepare"] + (["rtb"] if rtb else [])
@@ -65,7 +66,7 @@ def rtb_rows(repeat: int) -> list[list]:
                 if job == "cold":
                     t["cold"].append(_timed(lambda sc=sc: bugnav.run(sc, "bug2"), t["cold_cpu"])[0])
                 elif job == "prepared":
-                    dt, res = _timed(lambda prep=prep: bugnav.run(prep, "bug2"))
+                    dt, res = _timed(lambda prep=prep: bugnav.run(prep, "bug2"), t["prepared_cpu"])
                     t["prepared"].append(dt)
                     t["loop"].append(res.wall_time)
                 elif job == "prepare":
@@ -78,7 +79,9 @@ def rtb_rows(repeat: int) -> list[list]:
                f"{med['prepare'] * 1e3:.2f}", f"{med['prepared'] * 1e3:.2f}", f"{med['loop'] * 1e3:.2f}"]
         if rtb:
             row += [f"{med['rtb'] * 1e3:.0f} ({rtb_hits} H)", f"{med['rtb'] / med['cold']:.0f}x",
-                    f"{med['rtb'] / med['prepared']:.0f}x", f"{med['rtb_cpu'] / med['cold_cpu']:.0f}x"]
+                    f"{med['rtb'] / med['prepared']:.0f}x", f"{med['cold_cpu'] * 1e3:.2f}",
+                    f"{med['rtb_cpu'] * 1e3:.0f}", f"{med['rtb_cpu'] / med['cold_cpu']:.0f}x",
+                    f"{med['rtb_cpu'] / med['prepared_cpu']:.0f}x"]
         rows.append(row)
     return rows
 
@@ -87,9 +90,11 @@ def edge_rows(repeat: int) -> list[list]:
     """The 300-rectangle scene with decoy squares added below it (where the run never goes): the
     same events, E growing; the planner loop with the grid index and with every edge tested."""
     rows = []
+    bugnav.run(rectangle_field(10), "bug2")  # numba's start-up and kernel loads: bench_cold.py's
     for decoys in (0, 700, 2700, 10700):
         sc = rectangle_field(300, decoys=decoys)
-        t_prep, prep = _timed(lambda sc=sc: bugnav.prepare(sc))
+        preps = [_timed(lambda sc=sc: bugnav.prepare(sc)) for _ in range(3)]
+        t_prep, prep = statistics.median(t for t, _ in preps), preps[-1][1]
         r = bugnav.run(prep, "bug2")
         loops = [bugnav.run(prep, "bug2").wall_time for _ in range(repeat)]
         indexed = prep.world.first_contact
@@ -101,7 +106,7 @@ def edge_rows(repeat: int) -> list[list]:
         assert prep.world.first_contact == indexed
         rows.append([len(prep.world.edges), f"{len(r.hit_points)} H, {len(r.path)} vertices",
                      f"{statistics.median(loops) * 1e3:.2f}", f"{statistics.median(every) * 1e3:.2f}",
-                     f"{t_prep * 1e3:.0f}"])
+                     f"{t_prep * 1e3:.1f}"])
     return rows
 
 
@@ -110,9 +115,11 @@ def data_dir() -> Path:
     return Path(env) if env else Path(__file__).resolve().parents[1].parent / "shared" / "data"
 
 
-def map_rows() -> list[list]:
+def map_rows(repeat: int = 3) -> list[list]:
     """Preparation of MovingAI maps (scenario 0 of each): the flat arrays and World, validation,
-    ground truth, metrics; one run each (seconds)."""
+    ground truth, metrics, prepare() - medians of ``repeat`` runs (seconds; validation + reachability
+    also in CPU time) - and the first validation of the process (its first map also pays numba's
+    start-up and its kernels' loads from the cache)."""
     from bugnav.io import movingai
     from bugnav.world.arrays import SceneArrays
     from bugnav.world.metrics import scene_metrics
@@ -126,14 +133,20 @@ def map_rows() -> list[list]:
         if not p.is_file():
             continue
         sc = movingai.load_movingai(p, limit=1)[0]
-        t_world, _ = _timed(lambda sc=sc: World(sc, SceneArrays.of(sc)))
-        t_val, _ = _timed(lambda sc=sc: validate_scene(sc))
-        t_reach, _ = _timed(lambda sc=sc: reachable_valid(sc))
-        t_met, _ = _timed(lambda sc=sc: scene_metrics(sc))
-        t_prep, _ = _timed(lambda sc=sc: bugnav.prepare(sc))
+        t_first, _ = _timed(lambda sc=sc: validate_scene(sc))
+        t = {k: [] for k in ("world", "val", "reach", "both", "both_cpu", "met", "prep")}
+        for _ in range(repeat):
+            t["world"].append(_timed(lambda sc=sc: World(sc, SceneArrays.of(sc)))[0])
+            t["val"].append(_timed(lambda sc=sc: validate_scene(sc))[0])
+            t["reach"].append(_timed(lambda sc=sc: reachable_valid(sc))[0])
+            t["both"].append(_timed(lambda sc=sc: (validate_scene(sc), reachable_valid(sc)), t["both_cpu"])[0])
+            t["met"].append(_timed(lambda sc=sc: scene_metrics(sc))[0])
+            t["prep"].append(_timed(lambda sc=sc: bugnav.prepare(sc))[0])
+        med = {k: statistics.median(v) for k, v in t.items()}
         verts = sum(len(r) for o in sc.obstacles for r in o.rings)
-        rows.append([name, len(sc.obstacles), verts, f"{t_world:.2f}", f"{t_val:.2f}", f"{t_reach:.3f}",
-                     f"{t_val + t_reach:.2f}", f"{t_met:.2f}", f"{t_prep:.2f}"])
+        rows.append([name, len(sc.obstacles), verts, f"{med['world']:.3f}", f"{med['val']:.3f}",
+                     f"{med['reach']:.3f}", f"{med['both']:.3f} ({med['both_cpu']:.3f} CPU)", f"{med['met']:.3f}",
+                     f"{med['prep']:.3f}", f"{t_first:.2f}"])
     return rows
 
 
@@ -174,7 +187,8 @@ def main() -> None:
               + ("" if have_rtb() else " - RTB not installed: pip install -e '.[bench]'") + ":")
         head = ["rectangles", "edges", "bugnav result", "cold run()", "prepare()", "run(prepared)", "planner loop"]
         if have_rtb():
-            head += ["RTB Bug2", "ratio cold", "ratio prepared", "ratio cold (CPU)"]
+            head += ["RTB Bug2", "ratio cold", "ratio prepared", "cold run() CPU", "RTB CPU", "ratio cold (CPU)",
+                     "ratio prepared (CPU)"]
         print(table(head, rtb_rows(args.repeat)))
         print()
     if "edges" in only:
@@ -184,9 +198,10 @@ def main() -> None:
     if "maps" in only:
         rows = map_rows()
         if rows:
-            print("Preparing MovingAI maps (scenario 0; seconds, one run each):")
+            print("Preparing MovingAI maps (scenario 0; seconds, medians of 3 runs; the last column is the "
+                  "process's first validation of the map, incl. numba's start-up for the first map):")
             print(table(["map", "obstacles", "vertices", "World", "validation", "reachability",
-                         "validation + reachability", "metrics", "prepare()"], rows))
+                         "validation + reachability", "metrics", "prepare()", "first validation"], rows))
             print()
     if "fields" in only:
         print("Median wall time of one run (run() incl. World preparation and bounds), 7 runs:")

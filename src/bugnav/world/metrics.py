@@ -11,13 +11,16 @@ along obstacle i's boundary (computed on first use). The bounds themselves are i
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 from functools import cached_property
+from itertools import compress
 
 import numpy as np
 import shapely
 from shapely.geometry import LineString, Point
 
+from bugnav.geometry.jit import HAVE_NUMBA, numba
 from bugnav.geometry.tolerance import Tolerance
 from bugnav.world.arrays import SceneArrays
 from bugnav.world.scene import Scene
@@ -58,7 +61,9 @@ class SceneMetrics:
 
     @property
     def disc_perimeter(self) -> float:
-        return math.fsum(p for p, m in zip(self.perimeters, self.meets_disc, strict=True) if m)
+        if len(self.perimeters) != len(self.meets_disc):
+            raise ValueError("perimeters and meets_disc differ in length")
+        return math.fsum(compress(self.perimeters, self.meets_disc))
 
     @cached_property
     def local_minima(self) -> tuple[int, ...]:
@@ -154,6 +159,8 @@ def scene_metrics(scene: Scene, arrays: SceneArrays | None = None, polygons=None
     D = scene.D
     if n_obs == 0:
         return SceneMetrics(D, (), (), (), scene)
+    if HAVE_KERNEL and len(a.points) and (a.ring_count > 0).all() and np.isfinite(a.points).all():
+        return _scene_metrics_compiled(scene, a, polygons)
     pts = a.points
     rid = a.vertex_ring()
     last = a.ring_start + a.ring_count - 1
@@ -275,3 +282,185 @@ def _point_segment_distances_many(p: np.ndarray, a: np.ndarray, b: np.ndarray) -
         return np.hypot(p[:, 0] - a[0, 0], p[:, 1] - a[0, 1])
     t = np.clip(((p[:, 0] - a[0, 0]) * d[0] + (p[:, 1] - a[0, 1]) * d[1]) / den, 0.0, 1.0)
     return np.hypot(a[0, 0] + t * d[0] - p[:, 0], a[0, 1] + t * d[1] - p[:, 1])
+
+
+# ----------------------------------------------------------------------------------------------------
+# The same metrics with the per-edge work in one compiled pass (numba): the same float expressions
+# where a value is kept (the perimeters, summed left to right from 0 as GEOS sums them), the same
+# screens (with their margins, far above a rounding difference) where shapely decides the doubtful
+# obstacles; bit for bit the numpy version's SceneMetrics.
+# ----------------------------------------------------------------------------------------------------
+
+#: the compiled pass is used (numba importable and ``BUGNAV_NO_NUMBA`` unset)
+HAVE_KERNEL = HAVE_NUMBA and os.environ.get("BUGNAV_NO_NUMBA", "") in ("", "0")
+
+
+def _kernel(f):
+    return numba.njit(cache=True, error_model="numpy")(f) if HAVE_KERNEL else f
+
+
+@_kernel
+def _metrics_pass(P, start, count, index, owner, n_obs, sx, sy, tx, ty, tl, cross_st, delta):
+    """Per obstacle: perimeter (GEOS's order), float distance from T (a screen), whether its box holds T; the
+    largest |coordinate|; and (``cross_st``) its crossings with ST where the edges near ST (see
+    _segments_near) all cross it cleanly and well apart (_clean_crossings), else -1."""
+    n = P.shape[0]
+    perim = np.zeros(n_obs)
+    dist = np.full(n_obs, np.inf)
+    lox = np.full(n_obs, np.inf)
+    loy = np.full(n_obs, np.inf)
+    hix = np.full(n_obs, -np.inf)
+    hiy = np.full(n_obs, -np.inf)
+    big = 0.0
+    ex = tx - sx
+    ey = ty - sy
+    L = math.hypot(ex, ey)
+    bx0 = min(sx, tx) - tl
+    bx1 = max(sx, tx) + tl
+    by0 = min(sy, ty) - tl
+    by1 = max(sy, ty) + tl
+    cand = np.empty(n, dtype=np.int64)
+    clean = np.empty(n, dtype=np.bool_)
+    along = np.empty(n)
+    m = 0
+    far = 2.0 * tl * L
+    owner_of = np.empty(n, dtype=np.int64)  # the obstacle of every vertex
+    for r in range(start.shape[0]):
+        o = owner[r]
+        owner_of[start[r]:start[r] + count[r]] = o
+        s0 = start[r]
+        c = count[r]
+        acc = 0.0
+        for q in range(c):
+            i = s0 + q
+            j = s0 if q == c - 1 else i + 1
+            ax = P[i, 0]
+            ay = P[i, 1]
+            bx = P[j, 0]
+            by = P[j, 1]
+            dx = bx - ax
+            dy = by - ay
+            acc += math.sqrt(dx * dx + dy * dy)
+            big = max(big, abs(ax), abs(ay))
+            lox[o] = min(lox[o], ax)
+            loy[o] = min(loy[o], ay)
+            hix[o] = max(hix[o], ax)
+            hiy[o] = max(hiy[o], ay)
+            dist[o] = min(dist[o], _pseg2(tx, ty, ax, ay, dx, dy))
+            if not cross_st:
+                continue
+            if not (min(ax, bx) <= bx1 and max(ax, bx) >= bx0 and min(ay, by) <= by1 and max(ay, by) >= by0):
+                continue
+            o1 = ex * (ay - sy) - ey * (ax - sx)
+            o2 = ex * (by - sy) - ey * (bx - sx)
+            if (o1 > far and o2 > far) or (o1 < -far and o2 < -far):
+                continue  # both ends over 2 tol from the line ST (the float error is far below): not near
+            o3 = dx * (sy - ay) - dy * (sx - ax)
+            o4 = dx * (ty - ay) - dy * (tx - ax)
+            crossing = _sign(o1) * _sign(o2) <= 0.0 and _sign(o3) * _sign(o4) <= 0.0
+            if not crossing:
+                dmin = min(min(_pseg(sx, sy, ax, ay, dx, dy), _pseg(tx, ty, ax, ay, dx, dy)),
+                           min(_pseg(ax, ay, sx, sy, ex, ey), _pseg(bx, by, sx, sy, ex, ey)))
+                if not dmin <= tl:
+                    continue
+            ln = math.hypot(dx, dy)
+            den = ex * dy - ey * dx
+            t = ((ax - sx) * dy - (ay - sy) * dx) / den
+            u = ((ax - sx) * ey - (ay - sy) * ex) / den
+            sin = abs(den) / (L * ln)
+            at = t * L
+            margin = 1e-6 * ln + 2.0 * delta / max(sin, 1e-300)
+            ok = (sin > 1e-3 and math.isfinite(t) and math.isfinite(u) and u * ln > margin
+                  and (1.0 - u) * ln > margin and at > 4.0 * delta and L - at > 4.0 * delta)
+            cand[m] = i
+            clean[m] = ok
+            along[m] = at if ok else 0.0
+            m += 1
+        if index[r] == 0:
+            perim[o] = acc
+        else:
+            perim[o] += acc
+    dist = np.sqrt(dist)
+    in_box = (lox <= tx) & (tx <= hix) & (loy <= ty) & (ty <= hiy)
+    # per obstacle (its candidate edges are consecutive): the number of clean crossings if all of its
+    # candidates cross cleanly and well apart (sorted along ST), else -1 (shapely decides)
+    cross = np.zeros(n_obs, dtype=np.int64)
+    k = 0
+    while k < m:
+        o = owner_of[cand[k]]
+        e = k
+        ok = True
+        while e < m and owner_of[cand[e]] == o:
+            ok = ok and clean[e]
+            e += 1
+        if ok:
+            ts = np.sort(along[k:e])
+            for q in range(e - k - 1):
+                if not ts[q + 1] - ts[q] > 4.0 * delta:
+                    ok = False
+        cross[o] = e - k if ok else -1
+        k = e
+    return perim, dist, in_box, big, cross
+
+
+@_kernel
+def _sign(v):
+    """np.sign of a float (nan for nan)."""
+    if v > 0.0:
+        return 1.0
+    if v < 0.0:
+        return -1.0
+    return v
+
+
+@_kernel
+def _pseg2(px, py, ax, ay, dx, dy):
+    """The square of _pseg (its float distances from T are only screened, with a margin)."""
+    den = dx * dx + dy * dy
+    t = 0.0
+    if den > 0.0:
+        t = min(1.0, max(0.0, ((px - ax) * dx + (py - ay) * dy) / den))
+    ex = ax + t * dx - px
+    ey = ay + t * dy - py
+    return ex * ex + ey * ey
+
+
+@_kernel
+def _pseg(px, py, ax, ay, dx, dy):
+    """Float distance from (px, py) to the segment from (ax, ay) by (dx, dy) (as _point_segment_distances)."""
+    den = dx * dx + dy * dy
+    t = 0.0
+    if den > 0.0:
+        t = min(1.0, max(0.0, ((px - ax) * dx + (py - ay) * dy) / den))
+    return math.hypot(ax + t * dx - px, ay + t * dy - py)
+
+
+def _scene_metrics_compiled(scene: Scene, a: SceneArrays, polygons=None) -> SceneMetrics:
+    """:func:`scene_metrics` with :func:`_metrics_pass` (rings of at least one vertex each)."""
+    tol = a.tol
+    D = scene.D
+    sx, sy = scene.start
+    tx, ty = scene.goal
+    delta = max(1e3 * tol.length, 1e-7 * D)
+    perim, dist, in_box, big, fast_cross = _metrics_pass(
+        a.points, a.ring_start, a.ring_count, a.ring_index, a.ring_owner, a.n_obstacles, float(sx), float(sy),
+        float(tx), float(ty), tol.length, D > tol.length, delta)
+
+    def poly(i: int):
+        return polygons[i] if polygons is not None else obstacle_polygon(scene.obstacles[i])
+
+    limit = D + tol.length
+    slack = 1e-9 * (limit + float(big) + abs(tx) + abs(ty))
+    meets = dist <= limit
+    unsure = in_box | (np.abs(dist - limit) <= slack) | ~np.isfinite(dist)
+    if unsure.any():
+        T = Point(scene.goal)
+        for i in np.flatnonzero(unsure).tolist():
+            meets[i] = bool(shapely.distance(T, poly(i)) <= limit)
+    cross = fast_cross.tolist()  # transversal crossings, well apart: 1 each
+    seg = None
+    for i in np.flatnonzero(fast_cross < 0).tolist():
+        seg = seg or LineString([scene.start, scene.goal])
+        p = poly(i)
+        cross[i] = _crossings(seg, p, tol) if shapely.intersects(seg, p) else 0
+    return SceneMetrics(D, tuple(perim.tolist()), tuple(meets.tolist()), tuple(cross), scene)

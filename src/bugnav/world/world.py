@@ -22,8 +22,9 @@ from functools import cached_property
 
 import numpy as np
 
-from bugnav.geometry.contact import ContactIndex, first_contact_all
-from bugnav.geometry.polygons import clean_ring_indices, ring_neighbours, signed_area
+from bugnav.geometry.contact import HAVE_KERNEL, ContactIndex, first_contact_all
+from bugnav.geometry.jit import numba
+from bugnav.geometry.polygons import clean_ring_indices, ring_fsums, ring_neighbours, signed_area
 from bugnav.world.arrays import SceneArrays
 from bugnav.world.scene import Point, Scene
 
@@ -46,6 +47,12 @@ def _world_order(a: SceneArrays) -> tuple[np.ndarray, np.ndarray]:
     n_rings = len(start)
     if n_rings == 0:
         return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    hole = a.ring_index > 0
+    if HAVE_KERNEL:  # the same decisions in one compiled pass (_order_pass)
+        fwd, scalar = _order_pass(np.ascontiguousarray(pts, dtype=np.float64), start, count, hole, tl)
+        if not scalar.any():
+            return fwd, count.copy()
+        return _splice_scalar_rings(pts, start, count, hole, tl, fwd, scalar)
     rid = a.vertex_ring()
     last = start + count - 1
     # consecutive vertices (no wrap) and the closing pair (last, first) of each ring
@@ -69,8 +76,19 @@ def _world_order(a: SceneArrays) -> tuple[np.ndarray, np.ndarray]:
     else:
         area2 = size = np.zeros(n_rings)
     scalar |= ~(np.abs(area2) > 1e-8 * size)  # the sign could differ from signed_area's: ask it
-    hole = a.ring_index > 0
     flip = (area2 < 0) != hole
+    # fast rings: their own vertices, reversed where flipped
+    pos = np.arange(len(pts), dtype=np.int64) - start[rid]
+    fwd = np.where(flip[rid], last[rid] - pos, np.arange(len(pts), dtype=np.int64))
+    if not scalar.any():
+        return fwd, count.copy()
+    return _splice_scalar_rings(pts, start, count, hole, tl, fwd, scalar)
+
+
+def _splice_scalar_rings(pts: np.ndarray, start: np.ndarray, count: np.ndarray, hole: np.ndarray, tl: float,
+                         fwd: np.ndarray, scalar: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """_world_order's result: ``fwd`` (every ring's own vertices, reversed where flipped) with the
+    ``scalar`` rings cleaned and oriented by the scalar functions instead."""
     sizes = count.copy()
     pieces: dict[int, np.ndarray] = {}
     for k in np.flatnonzero(scalar).tolist():
@@ -81,12 +99,7 @@ def _world_order(a: SceneArrays) -> tuple[np.ndarray, np.ndarray]:
         rev = (signed_area(ring) < 0) != bool(hole[k])
         pieces[k] = lo + (keep[::-1] if rev else keep)
         sizes[k] = len(keep)
-    # fast rings: their own vertices, reversed where flipped
-    pos = np.arange(len(pts), dtype=np.int64) - start[rid]
-    fwd = np.where(flip[rid], last[rid] - pos, np.arange(len(pts), dtype=np.int64))
-    if not pieces:
-        return fwd, sizes
-    take = ~scalar[rid]
+    take = ~np.repeat(scalar, count)
     out = []
     bounds = np.append(start, len(pts)).tolist()
     k0 = 0
@@ -96,6 +109,88 @@ def _world_order(a: SceneArrays) -> tuple[np.ndarray, np.ndarray]:
         k0 = k + 1
     out.append(fwd[bounds[k0]:][take[bounds[k0]:]])
     return np.concatenate(out).astype(np.int64), sizes
+
+
+def _kernel(f):
+    return numba.njit(cache=True, error_model="numpy")(f) if HAVE_KERNEL else f
+
+
+@_kernel
+def _order_pass(pts, start, count, hole, tl):
+    """_world_order's vectorised decisions, ring by ring with the same float expressions: the forward
+    (or reversed, where the ring must be flipped) vertex order, and the rings for the scalar functions."""
+    n_rings = start.shape[0]
+    near = tl * (1.0 + 1e-9)
+    scalar = np.zeros(n_rings, dtype=np.bool_)
+    fwd = np.empty(pts.shape[0], dtype=np.int64)
+    for r in range(n_rings):
+        s0 = start[r]
+        c = count[r]
+        if c < 3:
+            scalar[r] = True
+        if c == 0:
+            continue
+        fx = pts[s0, 0]
+        fy = pts[s0, 1]
+        area2 = 0.0
+        size = 0.0
+        for q in range(c - 1):
+            i = s0 + q
+            if math.hypot(pts[i + 1, 0] - pts[i, 0], pts[i + 1, 1] - pts[i, 1]) <= near:
+                scalar[r] = True
+            t1 = (pts[i, 0] - fx) * (pts[i + 1, 1] - fy)
+            t2 = (pts[i + 1, 0] - fx) * (pts[i, 1] - fy)
+            area2 += t1 - t2
+            size += abs(t1) + abs(t2)
+        last = s0 + c - 1
+        if math.hypot(pts[last, 0] - fx, pts[last, 1] - fy) <= near:
+            scalar[r] = True
+        if not abs(area2) > 1e-8 * size:
+            scalar[r] = True
+        flip = (area2 < 0.0) != hole[r]
+        for q in range(c):
+            fwd[s0 + q] = last - q if flip else s0 + q
+    return fwd, scalar
+
+
+@_kernel
+def _edges_pass(pts, idx, sizes):
+    """For the kept vertices ``pts[idx]``, rings one after the other: those vertices, the (E, 4) edges,
+    each vertex's previous vertex, each edge's ring, each ring's first edge, and the edge vectors
+    (dx, dy) and the reversed in-edge vectors (-dx, -dy of the previous edge) that _prepare reads."""
+    n = idx.shape[0]
+    ring_pts = np.empty((n, 2))
+    for i in range(n):
+        ring_pts[i, 0] = pts[idx[i], 0]
+        ring_pts[i, 1] = pts[idx[i], 1]
+    edges = np.empty((n, 4))
+    prev = np.empty(n, dtype=np.int64)
+    edge_ring = np.empty(n, dtype=np.int64)
+    first = np.empty(sizes.shape[0], dtype=np.int64)
+    dx = np.empty(n)
+    dy = np.empty(n)
+    s0 = 0
+    for r in range(sizes.shape[0]):
+        c = sizes[r]
+        first[r] = s0
+        for q in range(c):
+            i = s0 + q
+            j = s0 if q == c - 1 else i + 1
+            edges[i, 0] = ring_pts[i, 0]
+            edges[i, 1] = ring_pts[i, 1]
+            edges[i, 2] = ring_pts[j, 0]
+            edges[i, 3] = ring_pts[j, 1]
+            dx[i] = ring_pts[j, 0] - ring_pts[i, 0]
+            dy[i] = ring_pts[j, 1] - ring_pts[i, 1]
+            prev[i] = s0 + c - 1 if q == 0 else i - 1
+            edge_ring[i] = r
+        s0 += c
+    bdx = np.empty(n)
+    bdy = np.empty(n)
+    for i in range(n):
+        bdx[i] = -dx[prev[i]]
+        bdy[i] = -dy[prev[i]]
+    return ring_pts, edges, prev, edge_ring, first, dx, dy, bdx, bdy
 
 
 @dataclass(frozen=True)
@@ -125,7 +220,8 @@ class RingInfos(Sequence):
             return [self[i] for i in range(*k.indices(len(self)))]
         info = self._made[k]
         if info is None:
-            info = RingInfo(*(c[k] for c in self._cols))
+            owner, hole, first, n, perimeter = self._cols
+            info = RingInfo(owner[k], hole[k], first[k], n[k], perimeter[k])
             self._made[k] = info
         return info
 
@@ -169,34 +265,55 @@ class World:
         a = SceneArrays.of(scene) if arrays is None else arrays
         self.tol = a.tol
         idx, sizes = _world_order(a)  # the kept vertices of every ring, interior on the left
-        ring_pts = a.points[idx]
         n_rings = len(sizes)
-        first = np.zeros(n_rings, dtype=np.int64)
-        if n_rings > 1:
-            np.cumsum(sizes[:-1], out=first[1:])
-        nxt, prev = ring_neighbours(sizes)
-        self.edges = np.hstack([ring_pts, ring_pts[nxt]]) if len(ring_pts) else np.zeros((0, 4))
-        self.edge_ring = np.repeat(np.arange(n_rings, dtype=np.int64), sizes)
-        self._prepare(prev)
-        bounds = np.append(first, len(ring_pts)).tolist()
-        lens = self.edge_len.tolist()
+        if HAVE_KERNEL and len(idx):
+            ring_pts, self.edges, prev, self.edge_ring, first, dx, dy, bdx, bdy = _edges_pass(
+                np.ascontiguousarray(a.points, dtype=np.float64), idx, sizes)
+            self._prepare_from(prev, dx, dy, bdx, bdy)
+        else:
+            ring_pts = a.points[idx]
+            first = np.zeros(n_rings, dtype=np.int64)
+            if n_rings > 1:
+                np.cumsum(sizes[:-1], out=first[1:])
+            nxt, prev = ring_neighbours(sizes)
+            self.edges = np.hstack([ring_pts, ring_pts[nxt]]) if len(ring_pts) else np.zeros((0, 4))
+            self.edge_ring = np.repeat(np.arange(n_rings, dtype=np.int64), sizes)
+            self._prepare(prev)
+        first_py = first.tolist()
+        bounds = first_py + [len(ring_pts)]
         owner = a.ring_owner.tolist()
         hole = (a.ring_index > 0).tolist()
         self._ring_pts = ring_pts
         self._bounds = bounds
-        fsum = math.fsum
         #: per ring, its perimeter (math.fsum of its edge lengths); their fsum is total_perimeter
-        self.perimeters: list[float] = [fsum(lens[bounds[k]:bounds[k + 1]]) for k in range(n_rings)]
-        self.total_perimeter = fsum(self.perimeters)
-        self._first_py = bounds[:-1]
-        self._n_py = np.diff(bounds).tolist() if n_rings else []
+        self.perimeters: list[float] = ring_fsums(self.edge_len, first, sizes).tolist()
+        self.total_perimeter = math.fsum(self.perimeters)
+        self._first_py = first_py
+        self._n_py = sizes.tolist()
         self.ring_info: Sequence[RingInfo] = RingInfos(owner, hole, self._first_py, self._n_py, self.perimeters)
-        # python-float copies for the scalar hot paths, flat (vertex k of ring r: _first_py[r] + k)
-        self._pts_py = list(zip(ring_pts[:, 0].tolist(), ring_pts[:, 1].tolist(), strict=True))
-        self._u_flat = list(zip(self.edge_u[:, 0].tolist(), self.edge_u[:, 1].tolist(), strict=True))
-        self._len_flat = lens
-        self._out_py = self.vert_out_angle.tolist()
-        self._wedge_py = self.vert_wedge.tolist()
+        # python-float copies for the scalar hot paths, flat (vertex k of ring r: _first_py[r] + k),
+        # filled ring by ring on first use (_fill: a run reads the few rings it meets)
+        e = len(ring_pts)
+        self._made = bytearray(n_rings)
+        self._x_py = [0.0] * e
+        self._y_py = [0.0] * e
+        self._ux_py = [0.0] * e
+        self._uy_py = [0.0] * e
+        self._len_flat = [0.0] * e
+        self._out_py = [0.0] * e
+        self._wedge_py = [0.0] * e
+
+    def _fill(self, ring: int) -> None:
+        """The python-float copies of ring ``ring``'s vertices, directions, lengths and wedges."""
+        a, b = self._bounds[ring], self._bounds[ring + 1]
+        self._x_py[a:b] = self._ring_pts[a:b, 0].tolist()
+        self._y_py[a:b] = self._ring_pts[a:b, 1].tolist()
+        self._ux_py[a:b] = self.edge_u[a:b, 0].tolist()
+        self._uy_py[a:b] = self.edge_u[a:b, 1].tolist()
+        self._len_flat[a:b] = self.edge_len[a:b].tolist()
+        self._out_py[a:b] = self.vert_out_angle[a:b].tolist()
+        self._wedge_py[a:b] = self.vert_wedge[a:b].tolist()
+        self._made[ring] = 1
 
     # ------------------------------------------------------------------ preparation
     def _prepare(self, prev: np.ndarray) -> None:
@@ -213,6 +330,20 @@ class World:
         back = np.arctan2(-dy[prev], -dx[prev])  # direction from the vertex back along the in-edge
         self.vert_wedge = np.mod(back - self.vert_out_angle, TWO_PI)
 
+    def _prepare_from(self, prev: np.ndarray, dx: np.ndarray, dy: np.ndarray, bdx: np.ndarray,
+                      bdy: np.ndarray) -> None:
+        """:meth:`_prepare` from the edge vectors computed by _edges_pass (the same numpy calls on the
+        same floats: the same arrays)."""
+        self.edge_len = np.hypot(dx, dy)
+        u = np.empty((len(dx), 2))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            np.divide(dx, self.edge_len, out=u[:, 0])
+            np.divide(dy, self.edge_len, out=u[:, 1])
+        self.edge_u = u
+        self.vert_out_angle = np.arctan2(dy, dx)
+        self.edge_prev = prev
+        self.vert_wedge = np.mod(np.arctan2(bdy, bdx) - self.vert_out_angle, TWO_PI)
+
     # ------------------------------------------------------------------ locations
     @cached_property
     def rings(self) -> list[np.ndarray]:
@@ -221,18 +352,23 @@ class World:
         return [self._ring_pts[b[k]:b[k + 1]] for k in range(len(b) - 1)]
 
     def ring_vertex(self, ring: int, k: int) -> Point:
-        return self._pts_py[self._first_py[ring] + k % self._n_py[ring]]
+        if not self._made[ring]:
+            self._fill(ring)
+        g = self._first_py[ring] + k % self._n_py[ring]
+        return (self._x_py[g], self._y_py[g])
 
     def point_of(self, bp: BoundaryPoint) -> Point:
+        if not self._made[bp.ring]:
+            self._fill(bp.ring)
         g = self._first_py[bp.ring] + bp.k % self._n_py[bp.ring]
-        x, y = self._pts_py[g]
         if bp.s == 0.0:
-            return (x, y)
-        ux, uy = self._u_flat[g]
-        return (x + bp.s * ux, y + bp.s * uy)
+            return (self._x_py[g], self._y_py[g])
+        return (self._x_py[g] + bp.s * self._ux_py[g], self._y_py[g] + bp.s * self._uy_py[g])
 
     def snap(self, ring: int, k: int, s: float) -> BoundaryPoint:
         """A boundary point on edge k at distance s, snapped to a vertex within the tolerance."""
+        if not self._made[ring]:
+            self._fill(ring)
         n = self._n_py[ring]
         k %= n
         length = self._len_flat[self._first_py[ring] + k]
@@ -243,14 +379,21 @@ class World:
         return BoundaryPoint(ring, k, s)
 
     def edge_length(self, ring: int, k: int) -> float:
+        if not self._made[ring]:
+            self._fill(ring)
         return self._len_flat[self._first_py[ring] + k % self._n_py[ring]]
 
     def edge_dir(self, ring: int, k: int) -> tuple[float, float]:
-        return self._u_flat[self._first_py[ring] + k % self._n_py[ring]]
+        if not self._made[ring]:
+            self._fill(ring)
+        g = self._first_py[ring] + k % self._n_py[ring]
+        return (self._ux_py[g], self._uy_py[g])
 
     # ------------------------------------------------------------------ local tests
     def vertex_blocks(self, ring: int, k: int, dx: float, dy: float) -> bool:
         """True if direction (dx, dy) from vertex k of ring points strictly into the interior."""
+        if not self._made[ring]:
+            self._fill(ring)
         g = self._first_py[ring] + (k % self._n_py[ring])
         if dx == 0.0 and dy == 0.0:
             return False
@@ -261,16 +404,19 @@ class World:
     def edge_blocks(self, ring: int, k: int, qx: float, qy: float) -> bool:
         """True if, from an interior point of edge k, the direction toward q enters the interior
         (q lies strictly on the interior side of the edge's line)."""
+        if not self._made[ring]:
+            self._fill(ring)
         g = self._first_py[ring] + k % self._n_py[ring]
-        x, y = self._pts_py[g]
-        ux, uy = self._u_flat[g]
-        return ux * (qy - y) - uy * (qx - x) > self.tol.length
+        return self._ux_py[g] * (qy - self._y_py[g]) - self._uy_py[g] * (qx - self._x_py[g]) > self.tol.length
 
     def blocked(self, bp: BoundaryPoint, dx: float, dy: float) -> bool:
         """Does motion from boundary point ``bp`` in direction (dx, dy) enter the obstacle?"""
         if bp.s == 0.0:
             return self.vertex_blocks(bp.ring, bp.k, dx, dy)
-        ux, uy = self._u_flat[self._first_py[bp.ring] + bp.k % self._n_py[bp.ring]]
+        if not self._made[bp.ring]:
+            self._fill(bp.ring)
+        g = self._first_py[bp.ring] + bp.k % self._n_py[bp.ring]
+        ux, uy = self._ux_py[g], self._uy_py[g]
         n = math.hypot(dx, dy)
         if n == 0.0:
             return False
