@@ -26,3 +26,20 @@ def test_the_real_backend_is_the_library():
     assert length == pytest.approx(2 * 17 ** 0.5 + 2) and path[0] == BLOCK.start and path[-1] == BLOCK.goal
     r = REAL.run_point(BLOCK, "bug2", direction="right")
     assert r.outcome == "reached" and r.path_length == 12.0
+
+
+def test_reachable_on_a_prepared_scene_does_not_validate_again(monkeypatch):
+    """The sweep prepares (and validates) a scene once; the ground truth then takes the prepared scene
+    and gives the plain scene's answer without a second validation."""
+    import bugnav
+    from bugnav.scenes.polygon_fields import goal_walled, random_convex
+    from bugnav.world import validate
+
+    for scene in (random_convex(3), goal_walled(3)):
+        prep = REAL.prepare(scene)
+        calls = []
+        orig = validate.validate_scene
+        monkeypatch.setattr(validate, "validate_scene", lambda *a, **k: calls.append(1) or orig(*a, **k))
+        assert REAL.reachable(prep) == bugnav.reachable(scene) == scene.meta["reachable"]
+        assert calls == [1]  # the plain scene's answer validated; the prepared one did not
+        monkeypatch.undo()

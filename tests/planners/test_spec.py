@@ -62,3 +62,14 @@ def test_bad_parameters_never_show_python_internals():
     assert str(e.value) == "planner distbug: step must be a number, got 'abc'"
     with pytest.raises(PlannerParameterError, match=r"has no parameter 'dirction' \(did you mean 'direction'\?\)"):
         bugnav.run("block", "bug2", dirction="left")
+
+
+def test_parameters_are_a_fresh_copy_each_time():
+    """The defaults are read from the signature once per spec; a caller changing its copy changes
+    nothing for the next caller."""
+    spec = REG.get("bug2")
+    first = spec.parameters()
+    first["direction"] = "right"
+    first["extra"] = 1
+    assert spec.parameters() == {"direction": "left"}
+    assert spec.build().direction == "left"

@@ -137,3 +137,16 @@ def test_ring_infos_are_made_on_first_access():
     w = World(random_scene(1))
     assert len(w.ring_info) == len(w.rings) and w.ring_info[-1] == w.ring_info[len(w.rings) - 1]
     assert w.ring_info[0:2] == [w.ring_info[0], w.ring_info[1]] and w.ring_info == list(w.ring_info)
+
+
+def test_the_ray_caster_is_built_once_per_world_and_is_the_world_s():
+    """World.ray_caster: one caster per world (every robot and sensor on it shares it), casting what a
+    caster built from the world's edges casts."""
+    from bugnav.geometry.raycast import RayCaster
+
+    w = World(Scene((0.0, 0.0), (10.0, 0.0), [Obstacle.of([(4.0, -1.0), (6.0, -1.0), (6.0, 1.0), (4.0, 1.0)])]))
+    assert w.ray_caster is w.ray_caster
+    angles = np.linspace(-0.5, 0.5, 7)
+    got = w.ray_caster.cast((0.0, 0.0), angles)
+    want = RayCaster.for_world(w).cast((0.0, 0.0), angles)
+    assert np.array_equal(got, want) and got[3] == 4.0

@@ -68,9 +68,12 @@ class RealBackend:
         validate_scene(scene, source=f"scene {scene.name!r}")
 
     def reachable(self, scene: Any) -> bool:
+        from bugnav.sim.prepared import PreparedScene
         from bugnav.world.reachability import reachable
 
-        return bool(reachable(_plain(scene)))
+        if isinstance(scene, PreparedScene):
+            return bool(scene.reachable())  # not validated again if prepare() validated it
+        return bool(reachable(scene))
 
     def shortest_path(self, scene: Any) -> tuple[float, Any]:
         from bugnav import shortest_path

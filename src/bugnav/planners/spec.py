@@ -22,6 +22,7 @@ from __future__ import annotations
 import inspect
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 from bugnav.errors import BugnavError, did_you_mean
@@ -64,6 +65,11 @@ class PlannerSpec:
 
     def parameters(self) -> dict[str, Any]:
         """The planner's parameters and their defaults, read from the constructor's signature."""
+        return dict(self._signature_defaults)
+
+    @cached_property
+    def _signature_defaults(self) -> dict[str, Any]:
+        # read once per spec (inspect.signature costs tens of microseconds; a sweep asks per run)
         out: dict[str, Any] = {}
         for p in inspect.signature(self.factory).parameters.values():
             if p.kind in (p.VAR_POSITIONAL, p.VAR_KEYWORD):

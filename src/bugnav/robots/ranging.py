@@ -37,7 +37,6 @@ from collections.abc import Callable
 
 import numpy as np
 
-from bugnav.geometry.raycast import RayCaster
 from bugnav.robots.point import Contact, Piece, PointAutomaton, Watcher
 from bugnav.sensing.endpoints import RANGE, VERTEX, Endpoint
 from bugnav.sensing.range import RangeReading, RangeSensor, RangeSensorSpec
@@ -83,7 +82,7 @@ class RangingPointAutomaton(PointAutomaton):
             raise ValueError(f"max_range must be >= 0 (inf for unlimited), got {max_range!r}")
         self.max_range = R
         self.__world = world
-        self.__caster = RayCaster.for_world(world)
+        self.__caster = world.ray_caster  # built once per world, shared by every robot on it
         self.__sensor = RangeSensor(spec=RangeSensorSpec(max_range=R, fov=fov, resolution=resolution),
                                     caster=self.__caster)
         e = world.edges

@@ -69,7 +69,7 @@ class Lidar(NoisySensor):
         if caster is None:
             if world is None:
                 raise ValueError("Lidar needs a world or a caster")
-            caster = RayCaster.for_world(world)
+            caster = world.ray_caster
         self._caster = caster
         self._spec = spec if spec is not None else LidarSpec()
         self._beams = self._spec.beam_angles

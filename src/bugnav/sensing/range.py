@@ -259,7 +259,7 @@ class RangeSensor(NoisySensor):
         if caster is None:
             if world is None:
                 raise ValueError("RangeSensor needs a world or a caster")
-            caster = RayCaster.for_world(world)
+            caster = world.ray_caster
         self._caster = caster
         self._spec = spec if spec is not None else RangeSensorSpec()
         super().__init__(self._spec.noise_std, self._spec.max_range, self._spec.seed)

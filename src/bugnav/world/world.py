@@ -323,6 +323,15 @@ class World:
                                       self.vert_out_angle, self.vert_wedge)
 
     @cached_property
+    def ray_caster(self):
+        """The ray caster over the edges (:meth:`~bugnav.geometry.raycast.RayCaster.for_world`: oriented,
+        the world's tolerance), built on first use and shared by every sensor and robot on this world
+        (a query does not change it)."""
+        from bugnav.geometry.raycast import RayCaster
+
+        return RayCaster.for_world(self)
+
+    @cached_property
     def _contact_index(self) -> ContactIndex:
         """The edges in a grid (:mod:`bugnav.geometry.contact`), built on the first contact query."""
         return ContactIndex(self.edges, self.tol.length)
