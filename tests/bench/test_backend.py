@@ -39,7 +39,8 @@ def test_reachable_on_a_prepared_scene_does_not_validate_again(monkeypatch):
         prep = REAL.prepare(scene)
         calls = []
         orig = validate.validate_scene
-        monkeypatch.setattr(validate, "validate_scene", lambda *a, **k: calls.append(1) or orig(*a, **k))
+        monkeypatch.setattr(validate, "validate_scene",
+                            lambda *a, calls=calls, orig=orig, **k: calls.append(1) or orig(*a, **k))
         assert REAL.reachable(prep) == bugnav.reachable(scene) == scene.meta["reachable"]
         assert calls == [1]  # the plain scene's answer validated; the prepared one did not
         monkeypatch.undo()
