@@ -100,3 +100,59 @@ def test_writer_lock_refuses_a_second_sweep(tmp_path):
             R.ResultsWriter(p).open()
     with R.ResultsWriter(p):  # released on close
         pass
+
+
+def _jsonable_reference(obj):
+    """jsonable as it was written before its fast paths (the oracle)."""
+    import math
+    from collections.abc import Mapping
+
+    if obj is None or isinstance(obj, bool | str | int):
+        return obj
+    if isinstance(obj, float):
+        return R._canon(obj) if not math.isfinite(obj) else obj
+    if isinstance(obj, Mapping):
+        return {str(k): _jsonable_reference(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_jsonable_reference(v) for v in obj]
+    if hasattr(obj, "item") and callable(obj.item):
+        return _jsonable_reference(obj.item())
+    return str(obj)
+
+
+def test_jsonable_fast_paths_change_nothing():
+    """Records' data through jsonable's fast paths (exact dicts, lists, floats) is what the general
+    path gave: non-finite floats, -0.0, tuples, non-string keys (True, None, 3), numpy scalars, str
+    and int subclasses, other mappings, objects."""
+    import collections
+    import enum
+    import json
+
+    import numpy as np
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    class Kind(enum.StrEnum):
+        A = "a"
+
+    class Obj:
+        def __str__(self):
+            return "an object"
+
+    leaves = st.one_of(st.none(), st.booleans(), st.integers(), st.floats(allow_nan=True, allow_infinity=True),
+                       st.text(max_size=4), st.just(Kind.A), st.just(np.float64(2.5)), st.just(np.int64(-3)),
+                       st.just(np.float64("inf")), st.just(float("-0.0")), st.just(Obj()))
+    keys = st.one_of(st.text(max_size=3), st.integers(), st.booleans(), st.none(), st.floats(allow_nan=False))
+    data = st.recursive(leaves, lambda ch: st.one_of(
+        st.lists(ch, max_size=4), st.lists(ch, max_size=3).map(tuple),
+        st.dictionaries(keys, ch, max_size=4),
+        st.dictionaries(st.text(max_size=3), ch, max_size=3).map(collections.OrderedDict)), max_leaves=20)
+
+    @settings(max_examples=300, deadline=None)
+    @given(data)
+    def check(x):
+        got, want = R.jsonable(x), _jsonable_reference(x)
+        dump = lambda v: json.dumps(v, ensure_ascii=False, allow_nan=False, separators=(",", ":"))  # noqa: E731
+        assert dump(got) == dump(want)
+
+    check()

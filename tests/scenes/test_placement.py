@@ -185,3 +185,15 @@ def test_near_the_gap_at_any_angle(gap, eps, angle, side):
     f = Checked(gap)
     assert f.add(P.place_shape(sq, (50.0, 50.0), angle))
     f.add(P.place_shape(sq + off, (50.0, 50.0), angle))
+
+
+@pytest.mark.parametrize("kind", ["random_convex", "random_nonconvex", "u_trap", "goal_walled", "start_walled"])
+def test_the_reference_rule_builds_the_same_scenes(kind):
+    """Under ``reference_rule()`` every placement is the shapely rule's alone: the scenes are the
+    same, bit for bit, as with the kernel (and the rule is off again after the block)."""
+    fast = [GENERATORS[kind](np.random.default_rng([2, i])) for i in range(3)]
+    with P.reference_rule():
+        ref = [GENERATORS[kind](np.random.default_rng([2, i])) for i in range(3)]
+        assert P._REFERENCE.get()
+    assert not P._REFERENCE.get()
+    assert [s.to_data() for s in ref] == [s.to_data() for s in fast]

@@ -171,7 +171,7 @@ class _Worker:
 PRELOAD = ["bugnav.bench.pool", "bugnav.bench.runner", "bugnav.bench.backend", "bugnav.sim.run",
            "bugnav.vehicle", "bugnav.optimal", "bugnav.world.reachability", "bugnav.world.validate",
            "bugnav.bench.sources", "bugnav.scenes.generators", "bugnav.scenes.library", "bugnav.io.scene_file",
-           "bugnav.io.movingai"]
+           "bugnav.io.movingai", "bugnav.bench.preload"]  # the last one loads the point sweep's numba kernels
 
 
 def _context() -> Any:

@@ -123,6 +123,19 @@ def scene_json(scene: Any, obstacles_text: str | None = None) -> str:
 
 def jsonable(obj: Any) -> Any:
     """``obj`` as JSON-ready data for a record: like the canonical form but ints stay ints."""
+    t = type(obj)  # the exact built-in types first (a sweep converts every record): the same answers
+    if t is float:
+        return obj if obj - obj == 0.0 else _canon(obj)  # finite as it is
+    if t is str or t is int or t is bool or obj is None:
+        return obj
+    if t is dict:
+        return {k if type(k) is str else str(k): jsonable(v) for k, v in obj.items()}
+    if t is list or t is tuple:
+        return [jsonable(v) for v in obj]
+    return _jsonable(obj)
+
+
+def _jsonable(obj: Any) -> Any:
     if obj is None or isinstance(obj, bool | str | int):
         return obj
     if isinstance(obj, float):

@@ -279,9 +279,11 @@ def _generated(spec: str, kind: str, opts: dict[str, str]) -> list[SuiteScene]:
     count = _int_option(spec, opts, "count", 100, minimum=1)
     kwargs = {k: _value(v) for k, v in opts.items()}
     from bugnav.scenes import generators
+    from bugnav.scenes.placement import reference_rule
 
     try:  # the first scene is built here, so that a bad kind or option is one line now, not later
-        generators.generate(kind, seed, 1, **kwargs)
+        with reference_rule():  # the same scene without numba: a parent that only hands out work loads none
+            generators.generate(kind, seed, 1, **kwargs)
     except BugnavError as exc:
         raise SuiteError(f"suite {spec!r}: {exc}") from None
     except (TypeError, ValueError, KeyError) as exc:

@@ -5,8 +5,10 @@ shapes in local coordinates, disjoint placement in a field, S and T across it, a
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 
 import numpy as np
 import shapely
@@ -92,6 +94,21 @@ def l_shape(a: float, b: float, thickness: float) -> np.ndarray:
     return pts - np.array([a / 3, b / 3])
 
 
+_REFERENCE = contextvars.ContextVar("bugnav_placement_reference", default=False)
+
+
+@contextlib.contextmanager
+def reference_rule() -> Iterator[None]:
+    """Within the block, :meth:`Field.fits` is decided by the shapely rule alone (no numba kernel is
+    loaded): the same scenes, slower per scene. For a process that builds one scene and should not
+    pay numba's start-up for it (a sweep's parent checks a generator's options on the first scene)."""
+    token = _REFERENCE.set(True)
+    try:
+        yield
+    finally:
+        _REFERENCE.reset(token)
+
+
 class Field:
     """Disjoint placement: a new polygon must stay ``gap`` away from the others and the keep-outs.
 
@@ -140,6 +157,8 @@ class Field:
         """Whether the polygon ``xy`` (with ``holes``) may be placed: the rule of :meth:`fits_shapely`."""
         if type(xy) is not np.ndarray or xy.dtype != np.float64 or not xy.flags.c_contiguous:
             xy = np.ascontiguousarray(xy, dtype=float)
+        if _REFERENCE.get():
+            return self.fits_shapely(xy, holes)
         if holes:
             rings = [xy, *(np.asarray(h, dtype=float) for h in holes)]
             new = np.concatenate(rings)
