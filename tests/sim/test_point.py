@@ -41,3 +41,26 @@ def test_a_capped_run_fails_with_the_reason():
     r = simulate_point(BLOCK, spec, Pacer(), {})
     assert r.outcome == "failed" and r.reason.startswith("safety cap: path length")
     assert 105.0 < r.path_length <= 105.0 + 5.0
+
+
+def test_hits_are_counted_on_the_first_nearest_obstacle():
+    """hits_per_obstacle: each hit point on the obstacle nearest to it (the first of equally near ones,
+    as min() over the obstacles in order), for a Scene and for its PreparedScene alike."""
+    import shapely
+
+    from bugnav.sim.point import hits_per_obstacle
+    from bugnav.sim.prepared import prepare
+    from bugnav.types import Event
+    from bugnav.world.scene import Obstacle, Scene
+
+    sq = lambda x, y: Obstacle.of([(x, y), (x + 1, y), (x + 1, y + 1), (x, y + 1)])  # noqa: E731
+    scene = Scene((0.0, 0.0), (20.0, 0.0), [sq(2, -0.5), sq(4, -0.5), sq(6, -0.5)])
+    pts = [(3.0, 0.0), (3.5, 0.0), (4.0, 0.2), (6.5, 0.5), (7.0, 3.0), (5.5, 0.0), (5.0, 0.0)]
+    events = [Event("hit", p, 0, "") for p in pts] + [Event("leave", (0.0, 9.0), 0, "")]
+    polys = [shapely.Polygon(o.shell) for o in scene.obstacles]
+    want = [0, 0, 0]
+    for p in pts:
+        want[min(range(3), key=lambda i, p=p: polys[i].distance(shapely.Point(p)))] += 1
+    assert hits_per_obstacle(scene, events) == hits_per_obstacle(prepare(scene), events) == tuple(want)
+    assert want == [2, 3, 2]  # (3.5, 0) is 0.5 from the first two: the first; (5.5, 0) likewise
+    assert hits_per_obstacle(Scene((0.0, 0.0), (1.0, 0.0)), events) == ()

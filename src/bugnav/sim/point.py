@@ -10,6 +10,7 @@ from __future__ import annotations
 import time
 from typing import Any
 
+import numpy as np
 import shapely
 
 from bugnav.geometry.jit import compile_watch
@@ -45,10 +46,11 @@ def hits_per_obstacle(scene: Scene | PreparedScene, events) -> tuple[int, ...]:
 
         polys = scene_polygons(scene)
     counts = [0] * len(polys)
-    for e in events:
-        if e.kind == "hit" and len(polys):
-            p = shapely.Point(e.point)
-            counts[min(range(len(polys)), key=lambda i: polys[i].distance(p))] += 1
+    hits = [e.point for e in events if e.kind == "hit"]
+    if hits and len(polys):
+        arr = np.asarray(polys, dtype=object)
+        for q in hits:  # the first of the nearest, as min() over the obstacles in order gives
+            counts[int(np.argmin(shapely.distance(arr, shapely.Point(q))))] += 1
     return tuple(counts)
 
 
