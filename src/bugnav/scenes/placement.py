@@ -142,8 +142,6 @@ class Field:
         self._circ = np.empty((64, 3))
         self._scale = abs(float(gap))  # the largest |coordinate| placed (and the gap), for the margin
         self._starts: dict[int, np.ndarray] = {}
-        self._keep_ids: list[int] = []
-        self._keep = np.empty((0, 3))
 
     @property
     def polys(self) -> list[shapely.Polygon]:
@@ -168,13 +166,10 @@ class Field:
             starts = self._starts.get(len(xy))
             if starts is None:
                 starts = self._starts[len(xy)] = np.array([0, len(xy)])
-        keys = [id(k) for k in self.keep_out]
-        if keys != self._keep_ids:
-            self._keep = np.array([(k[0][0], k[0][1], k[1]) for k in self.keep_out], dtype=float).reshape(-1, 3)
-            self._keep_ids = keys
+        keep = np.array([(c[0], c[1], r) for c, r in self.keep_out], dtype=float).reshape(-1, 3)
         n = len(self.circles)
         verdict = _certify(new, starts, self._pts[:self._npts], self._ring_start[:self._nrings + 1],
-                           self._ring_owner[:self._nrings], self._circ[:n], self._keep, float(self.gap),
+                           self._ring_owner[:self._nrings], self._circ[:n], keep, float(self.gap),
                            self._scale)
         if verdict == _UNSURE:
             return self.fits_shapely(xy, holes)
@@ -203,8 +198,8 @@ class Field:
         """Place the polygon if it :meth:`fits`; whether it was placed."""
         if not self.fits(xy, holes):
             return False
-        xy = np.asarray(xy, dtype=float)
-        holes = tuple(np.asarray(h, dtype=float) for h in holes)
+        xy = np.array(xy, dtype=float)  # copies: the caller may reuse its arrays
+        holes = tuple(np.array(h, dtype=float) for h in holes)
         c = xy.mean(axis=0)
         circle = (float(c[0]), float(c[1]), float(np.hypot(*(xy - c).T).max()))
         self.circles.append(circle)
