@@ -162,3 +162,16 @@ def test_the_compiled_and_the_numpy_construction_are_both_the_reference(monkeypa
             a, b = getattr(fast, name), getattr(slow, name)
             assert a.shape == b.shape and a.dtype == b.dtype and a.tobytes() == b.tobytes(), name
     assert bool(calls) == W.HAVE_KERNEL
+
+
+def test_the_ray_caster_is_built_once_per_world_and_is_the_world_s():
+    """World.ray_caster: one caster per world (every robot and sensor on it shares it), casting what a
+    caster built from the world's edges casts."""
+    from bugnav.geometry.raycast import RayCaster
+
+    w = World(Scene((0.0, 0.0), (10.0, 0.0), [Obstacle.of([(4.0, -1.0), (6.0, -1.0), (6.0, 1.0), (4.0, 1.0)])]))
+    assert w.ray_caster is w.ray_caster
+    angles = np.linspace(-0.5, 0.5, 7)
+    got = w.ray_caster.cast((0.0, 0.0), angles)
+    want = RayCaster.for_world(w).cast((0.0, 0.0), angles)
+    assert np.array_equal(got, want) and got[3] == 4.0
