@@ -7,12 +7,16 @@
    same scenes, interleaved seed by seed, and the ratio of the medians (the lengths are compared too).
 2. The first call in a fresh process (numba compiling into an empty cache, then loading it).
 3. MovingAI maps (from the shared data folder; skipped if absent), each in a fresh process: load the
-   scenes, prepare, the first query (cold: everything the first answer costs except reading the file;
-   the longest of the loaded scenarios), then later queries on the same prepared map (warm), and the
-   process's peak memory (``resource.getrusage``; the baseline after the imports is printed beside it). ``--full`` also
-   builds the old full graph (``FullVisibilityGraph``, every node pair tested) on the maps small enough.
+   scenes (every scenario of the ``.scen`` file unless ``--queries N``), prepare (the navigation mesh),
+   the first query (cold: everything the first answer costs except reading the file; the longest
+   scenario), then every other scenario on the same prepared map (median and max), and the process's
+   peak memory (``resource.getrusage``; the baseline after the imports is printed beside it). In the
+   first process ``--check N`` scenarios' lengths are compared with the lazy visibility graph
+   (``VisibilityGraph``), or with the full one (``FullVisibilityGraph``, every node pair tested) on the
+   maps small enough with ``--full``.
 
     .venv/bin/python benchmarks/bench_optimal.py [--runs 7] [--peer-runs 3] [--maps ...] [--full] [--maps-only]
+        [--queries N] [--check N]
 """
 
 from __future__ import annotations
@@ -148,47 +152,48 @@ def bench_peer(n: int, runs: int) -> None:
 
 
 _MAP_RUN = textwrap.dedent("""
-    import json, resource, statistics, sys, time
+    import json, math, resource, statistics, sys, time
     from bugnav.io.movingai import load_movingai
-    from bugnav.optimal import FullVisibilityGraph, prepare_shortest_paths
+    from bugnav.optimal import FullVisibilityGraph, VisibilityGraph, prepare_shortest_paths
     from bugnav.world.scene import Scene
 
-    path, n_queries, full = sys.argv[1], int(sys.argv[2]), sys.argv[3] == "1"
+    path, n_queries, check, full = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4] == "1"
     tiny = Scene((0, 0), (4, 0), [[(1, -1), (3, -1), (3, 1), (1, 1)]])
     prepare_shortest_paths(tiny).query((0, 0), (4, 0))  # numba kernels loaded: not part of the timings
-    if full:
-        FullVisibilityGraph(tiny).query((0, 0), (4, 0))
+    if check:
+        (FullVisibilityGraph if full else VisibilityGraph)(tiny).query((0, 0), (4, 0))
     base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     t0 = time.perf_counter()
-    scenes = load_movingai(path, limit=n_queries + 1)
+    scenes = load_movingai(path, limit=n_queries + 1 if n_queries else None)
     scenes.sort(key=lambda sc: -sc.D)  # the first query is the longest: the cold figure is the worst case
     t1 = time.perf_counter()
     sp = prepare_shortest_paths(scenes[0])
     t2 = time.perf_counter()
     first = sp.query(scenes[0].start, scenes[0].goal)
     t3 = time.perf_counter()
-    expanded = sp.last_expanded
-    later, lengths = [], [first[0]]
+    later, lengths, expanded = [], [first[0]], [sp.last_expanded]
     for sc in scenes[1:]:
         a = time.perf_counter()
         lengths.append(sp.query(sc.start, sc.goal)[0])
         later.append(time.perf_counter() - a)
-    again = []  # the same later scenarios once more: what their searches need is kept by now
-    for sc, x in zip(scenes[1:], lengths[1:]):
-        a = time.perf_counter()
-        assert sp.query(sc.start, sc.goal)[0] == x
-        again.append(time.perf_counter() - a)
+        expanded.append(sp.last_expanded)
     out = dict(vertices=sum(len(r) for o in scenes[0].obstacles for r in o.rings), nodes=len(sp.nodes),
-               load=t1 - t0, prep=t2 - t1, first=t3 - t2, later_median=statistics.median(later),
-               later_max=max(later), again_median=statistics.median(again), again_max=max(again),
-               queries=len(scenes), expanded=expanded, links=sp.links,
+               triangles=sp.triangles, load=t1 - t0, prep=t2 - t1, first=t3 - t2,
+               later_median=statistics.median(later), later_max=max(later), queries=len(scenes),
+               exp_median=statistics.median(expanded), exp_max=max(expanded),
                base_mb=base / 1024, peak_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
-    if full:
+    if check:  # lengths against the visibility graph (the full one with --full, else the lazy one)
         a = time.perf_counter()
-        fg = FullVisibilityGraph(scenes[0])
-        out["full_prep"] = time.perf_counter() - a
-        out["same"] = all(fg.query(sc.start, sc.goal)[0] == x for sc, x in zip(scenes, lengths))
-        out["full_peak_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+        ref = (FullVisibilityGraph if full else VisibilityGraph)(scenes[0])
+        step = max(1, len(scenes) // check)
+        picked = list(range(0, len(scenes), step))[:check]
+        worst, same = 0.0, 0
+        for k in picked:
+            want = ref.query(scenes[k].start, scenes[k].goal)[0]
+            same += want == lengths[k]
+            worst = max(worst, 0.0 if want == lengths[k] else abs(want - lengths[k]) / want)
+        out.update(ref="full" if full else "lazy", ref_time=time.perf_counter() - a, checked=len(picked),
+                   same_bits=same, worst_rel=worst)
     print(json.dumps(out))
 """)
 
@@ -196,21 +201,20 @@ _MAP_RUN = textwrap.dedent("""
 _FULL_OK = ("arena.map", "maze-100-1.map", "16room_000.map", "den009d.map")
 
 
-def bench_maps(names: list[str], n_queries: int, runs: int, full: bool) -> None:
+def bench_maps(names: list[str], n_queries: int, runs: int, full: bool, check: int) -> None:
     from bugnav.bench.suites import bugnav_data_dir
 
     folder = bugnav_data_dir() / "movingai"
     if not folder.is_dir():
         print(f"\nMovingAI maps: skipped ({folder} not found)")
         return
-    print(f"\nMovingAI maps, each run in a fresh process (median of {runs} processes; 'later' = median and max "
-          f"over {n_queries} more scenarios on the same prepared map, asked after the first; 'again' = the same "
-          f"{n_queries} asked once more; 'kept' = (node, neighbour) entries kept at the end); seconds unless marked")
-    hdr = (f"{'map':>15} {'vertices':>8} {'nodes':>6} {'load':>6} {'prep':>6} {'1st query':>9} {'prep+1st':>8} "
-           f"{'later ms':>9} {'(max)':>7} {'again ms':>8} {'(max)':>6} {'1st exp.':>8} {'kept':>7} {'peak MB':>7} "
-           f"{'(base)':>6}")
-    if full:
-        hdr += f" {'full graph prep':>15} {'same':>5}"
+    which = "every scenario of the .scen file" if not n_queries else f"{n_queries} scenarios spread over the file"
+    print(f"\nMovingAI maps, each run in a fresh process (median of {runs} processes); the first query is the "
+          f"longest of {which}, 'later' = median and max over the others on the same prepared map; 'exp.' = "
+          f"search nodes expanded (median, max); seconds unless marked")
+    hdr = (f"{'map':>15} {'vertices':>8} {'tris':>6} {'queries':>7} {'load':>6} {'prep':>6} {'1st query':>9} "
+           f"{'prep+1st':>8} {'later ms':>9} {'(max)':>7} {'exp.':>6} {'(max)':>6} {'peak MB':>7} {'(base)':>6} "
+           f"{'checked vs':>14} {'same bits':>9} {'worst rel':>9}")
     print(hdr)
     print("-" * len(hdr))
     for name in names:
@@ -220,21 +224,21 @@ def bench_maps(names: list[str], n_queries: int, runs: int, full: bool) -> None:
             continue
         res = []
         for k in range(runs):
-            do_full = full and name in _FULL_OK and k == 0
-            r = subprocess.run([sys.executable, "-c", _MAP_RUN, str(path), str(n_queries), "1" if do_full else "0"],
-                               capture_output=True, text=True, check=True)
+            do_full = full and name in _FULL_OK
+            r = subprocess.run([sys.executable, "-c", _MAP_RUN, str(path), str(n_queries), str(check if k == 0 else 0),
+                                "1" if do_full else "0"], capture_output=True, text=True, check=True)
             res.append(json.loads(r.stdout.strip().splitlines()[-1]))
 
         def med(key, res=res):
             return statistics.median(x[key] for x in res)
 
-        line = (f"{name.removesuffix('.map'):>15} {res[0]['vertices']:>8} {res[0]['nodes']:>6} {med('load'):>6.2f} "
-                f"{med('prep'):>6.2f} {med('first'):>9.3f} {med('prep') + med('first'):>8.2f} "
-                f"{1e3 * med('later_median'):>9.1f} {1e3 * med('later_max'):>7.0f} {1e3 * med('again_median'):>8.1f} "
-                f"{1e3 * med('again_max'):>6.1f} {int(med('expanded')):>8} {int(med('links')):>7} "
-                f"{med('peak_mb'):>7.0f} {med('base_mb'):>6.0f}")
-        if "full_prep" in res[0]:
-            line += f" {res[0]['full_prep']:>14.2f}s {str(res[0]['same']):>5}"
+        line = (f"{name.removesuffix('.map'):>15} {res[0]['vertices']:>8} {res[0]['triangles']:>6} "
+                f"{res[0]['queries']:>7} {med('load'):>6.2f} {med('prep'):>6.2f} {med('first'):>9.3f} "
+                f"{med('prep') + med('first'):>8.2f} {1e3 * med('later_median'):>9.2f} {1e3 * med('later_max'):>7.1f} "
+                f"{int(med('exp_median')):>6} {int(med('exp_max')):>6} {med('peak_mb'):>7.0f} {med('base_mb'):>6.0f}")
+        if "checked" in res[0]:
+            c = res[0]
+            line += f" {str(c['checked']) + ' ' + c['ref']:>14} {c['same_bits']:>9} {c['worst_rel']:>9.1e}"
         print(line)
 
 
@@ -247,14 +251,16 @@ def main() -> None:
     ap.add_argument("--maps", nargs="*", default=["arena.map", "maze-100-1.map", "16room_000.map",
                                                   "random512-10-0.map"])
     ap.add_argument("--map-runs", type=int, default=3)
-    ap.add_argument("--queries", type=int, default=20, help="later queries per map")
+    ap.add_argument("--queries", type=int, default=0, help="scenarios per map (0: every scenario of the .scen file)")
+    ap.add_argument("--check", type=int, default=50,
+                    help="scenarios whose lengths are compared with the visibility graph (first process; 0: none)")
     ap.add_argument("--full", action="store_true", help="also time the old full graph on the smaller maps")
     ap.add_argument("--maps-only", action="store_true", help="only the MovingAI rows (no first call, no fields)")
     args = ap.parse_args()
     print("load average (1, 5, 15 min): " + ", ".join(f"{x:.2f}" for x in os.getloadavg())
           + f" on {os.cpu_count()} cores")
     if args.maps_only:
-        bench_maps(args.maps, args.queries, args.map_runs, args.full)
+        bench_maps(args.maps, args.queries, args.map_runs, args.full, args.check)
         return
     cold, cached = first_call_times()
     print(f"numba first call: {cold:.2f} s with an empty cache (compile), {cached:.2f} s from the cache")
@@ -288,7 +294,7 @@ def main() -> None:
     if args.peer_runs:
         bench_peer(100, args.peer_runs)
     if args.maps:
-        bench_maps(args.maps, args.queries, args.map_runs, args.full)
+        bench_maps(args.maps, args.queries, args.map_runs, args.full, args.check)
 
 
 if __name__ == "__main__":

@@ -526,8 +526,8 @@ def test_copies_of_a_scene_scale_the_length():
 
 def test_prepare_shortest_paths_answers_many_queries():
     obstacles = [Obstacle.of(_square(1, -1, 3, 1)), Obstacle.of(_square(5, -3, 6, 3))]
-    sp = prepare_shortest_paths(obstacles)
-    assert isinstance(sp, VisibilityGraph) and sp.last_expanded == 0
+    sp = VisibilityGraph(obstacles)
+    assert sp.last_expanded == 0
     assert sp.query((0, 0), (4, 0))[0] == pytest.approx(2 + 2 * SQRT2, rel=1e-14)
     assert sp.last_expanded > 0
     # S -> (1,1) -> (5,3) [clears (3,1): y = 2 there] -> (6,3) -> T = (7,0)
@@ -536,6 +536,7 @@ def test_prepare_shortest_paths_answers_many_queries():
     # a World is accepted too, with the same answer
     from bugnav.world.world import World
     sc = Scene((0, 0), (7, 0), obstacles)
+    assert VisibilityGraph(World(sc)).query((0, 0), (7, 0)) == sp.query((0, 0), (7, 0))
     assert prepare_shortest_paths(World(sc)).query((0, 0), (7, 0)) == sp.query((0, 0), (7, 0))
     assert shortest_path(World(sc)) == shortest_path(sc)
 
@@ -549,21 +550,21 @@ def test_untaut_search_keeps_the_neighbours_it_computed():
     first, links = sp.expanded, sp.links
     assert first > 0 and links > 0
     assert sp.query((0, 0), (7, 0)) == a and sp.links == links  # nothing recomputed
-    assert a == prepare_shortest_paths(obstacles).query((0, 0), (7, 0))
+    assert a == VisibilityGraph(obstacles).query((0, 0), (7, 0))
 
 
 def test_taut_search_keeps_its_windows_for_later_queries():
     # taut (the default): each expanded node's taut-window flood is kept; asking again floods nothing
     obstacles = [Obstacle.of(_square(1, -1, 3, 1)), Obstacle.of(_square(5, -3, 6, 3)),
                  Obstacle.of(_square(8, -1, 9, 2))]
-    sp = prepare_shortest_paths(obstacles)
+    sp = VisibilityGraph(obstacles)
     assert sp.expanded == 0 and sp.links == 0
     a = sp.query((0, 0), (10, 0))
     kept, links = sp.expanded, sp.links
     assert kept == sp.last_expanded > 0 and links > 0
     assert sp.query((0, 0), (10, 0)) == a and (sp.expanded, sp.links) == (kept, links)  # all reused
     b = sp.query((10, 0.5), (0, -0.5))  # other windows, partly new floods
-    fresh = prepare_shortest_paths(obstacles)
+    fresh = VisibilityGraph(obstacles)
     assert b == fresh.query((10, 0.5), (0, -0.5)) == FullVisibilityGraph(obstacles).query((10, 0.5), (0, -0.5))
     assert sp.query((0, 0), (10, 0)) == a
 
@@ -588,11 +589,11 @@ def _query_sequence(scene: Scene, rng: np.random.Generator, n_random: int = 8) -
 def assert_sequence_equals_fresh(scene: Scene, seed: int) -> None:
     """Queries asked in a random order on one prepared graph (its kept floods growing between them)
     give, each, the answer of a freshly prepared graph and of the full graph, bit for bit."""
-    sp = prepare_shortest_paths(scene)
+    sp = VisibilityGraph(scene)
     full = FullVisibilityGraph(scene)
     for s, t in _query_sequence(scene, np.random.default_rng(seed)):
         got = sp.query(s, t)
-        assert got == prepare_shortest_paths(scene).query(s, t), (scene.name, s, t)
+        assert got == VisibilityGraph(scene).query(s, t), (scene.name, s, t)
         assert got == full.query(s, t), (scene.name, s, t)
 
 
@@ -623,7 +624,8 @@ def test_start_outside_the_grid_box():
     # S and T far outside the obstacles' box (the flood starts inside it; outside, every node is tried)
     sc = Scene((-50, 0.5), (60, 0.25), [_square(0, 0, 1, 1), _square(3, -2, 4, 3)])
     assert_same_as_full(sc)
-    assert shortest_path(sc)[0] == pytest.approx(FullVisibilityGraph(sc).query(sc.start, sc.goal)[0], rel=0)
+    assert VisibilityGraph(sc).query(sc.start, sc.goal) == FullVisibilityGraph(sc).query(sc.start, sc.goal)
+    assert shortest_path(sc)[0] == pytest.approx(FullVisibilityGraph(sc).query(sc.start, sc.goal)[0], rel=1e-12)
 
 
 # --------------------------------------------------------------------------------------------------
@@ -637,7 +639,7 @@ def test_lazy_graph_equals_full_graph_on_movingai_maps(name, limit):
 
     m, s = map_files(name)
     scenes_ = load_movingai(m, s, limit=limit)
-    lazy = prepare_shortest_paths(scenes_[0])
+    lazy = VisibilityGraph(scenes_[0])
     full = FullVisibilityGraph(scenes_[0])
     for sc in scenes_:
         got = lazy.query(sc.start, sc.goal)
@@ -660,7 +662,7 @@ def test_random512_paths_are_valid_and_bounded():
 
     m, s = map_files("random512-10-0")
     scenes_ = load_movingai(m, s, limit=3)
-    sp = prepare_shortest_paths(scenes_[0])
+    sp = VisibilityGraph(scenes_[0])
     polys = [Polygon(o.shell, o.holes).buffer(-1e-7) for o in scenes_[0].obstacles]
     tree = shapely.STRtree(polys)
     for sc in scenes_:

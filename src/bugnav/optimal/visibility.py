@@ -262,50 +262,6 @@ def _terminal_links(px, py, node, verts, nxt, wedge, kind, gx0, gy0, cs, nx, ny,
     return out
 
 
-@njit(cache=True)
-def _astar(xy, indptr, indices, weights, sdist, tdist, tx, ty):
-    """A* from S (id m) to T (id m+1) over nodes 0..m-1; returns (g(T), predecessor array)."""
-    m = xy.shape[0]
-    g = np.full(m + 2, np.inf)
-    pred = np.full(m + 2, -1, dtype=np.int64)
-    done = np.zeros(m + 2, dtype=np.bool_)
-    s = m
-    t = m + 1
-    g[s] = 0.0
-    heap = [(0.0, s)]
-    while len(heap) > 0:
-        _, u = heapq.heappop(heap)
-        if done[u]:
-            continue
-        done[u] = True
-        if u == t:
-            break
-        gu = g[u]
-        if u == s:
-            for v in range(m):
-                if sdist[v] < np.inf and gu + sdist[v] < g[v]:
-                    g[v] = gu + sdist[v]
-                    pred[v] = s
-                    hx = xy[v, 0] - tx
-                    hy = xy[v, 1] - ty
-                    heapq.heappush(heap, (g[v] + math.sqrt(hx * hx + hy * hy), v))
-            continue
-        if tdist[u] < np.inf and gu + tdist[u] < g[t]:
-            g[t] = gu + tdist[u]
-            pred[t] = u
-            heapq.heappush(heap, (g[t], t))
-        for k in range(indptr[u], indptr[u + 1]):
-            v = indices[k]
-            nd = gu + weights[k]
-            if nd < g[v]:
-                g[v] = nd
-                pred[v] = u
-                hx = xy[v, 0] - tx
-                hy = xy[v, 1] - ty
-                heapq.heappush(heap, (nd + math.sqrt(hx * hx + hy * hy), v))
-    return g[t], pred
-
-
 # --------------------------------------------------------------------------------------------------
 # numba kernels of the lazy graph: the visible nodes of one point, found by a flood over the grid cells
 # that are not hidden behind the edges met so far (see docs/optimal.md, "Lazy expansion")
@@ -636,8 +592,9 @@ def _keep(nbr, w, adj_nb, adj_w, used):
 def _lazy_astar(xy, sdist, tdist, sx, sy, tx, ty, taut, side_off, side_cnt, side_span, adj_off, adj_cnt, adj_nb,
                 adj_w, used, node, verts, nxt, wedge, kind, gx0, gy0, cs, nx, ny, cstart, cedge, ncstart, ncnode,
                 cell_seen, estamp, stamp, ctr, occ, queue, cand, tol, eps):
-    """:func:`_astar` over the lazily built graph; every neighbour list it computes is kept in ``adj_*``
-    for later queries on the same graph.
+    """A* from S (id m) to T (id m+1) over nodes 0..m-1 of the reduced visibility graph, the graph built
+    lazily: every neighbour list it computes is kept in ``adj_*`` for later queries on the same graph.
+    (:class:`FullVisibilityGraph` passes its whole adjacency in ``adj_*``, so nothing is computed.)
 
     Without ``taut`` (or when the arriving direction gives no taut window) a node's whole neighbour
     list is computed the first time it is expanded (:func:`_node_links`), indexed by ``adj_off`` /
@@ -996,26 +953,38 @@ class FullVisibilityGraph(_Geometry):
         geom = self._geom()
         sdist = _terminal_links(s[0], s[1], self._node, *geom)
         tdist = _terminal_links(t[0], t[1], self._node, *geom)
-        g, pred = _astar(self.nodes, self._indptr, self._indices, self._adj_w, sdist, tdist, t[0], t[1])
+        # the lazy graph's A* loop, with every neighbour list given: it never floods (nor needs the scratch)
+        m = len(self._node)
+        i1 = np.zeros(1, dtype=np.int64)
+        f1 = np.zeros(1)
+        g, pred, _, _ = _lazy_astar(
+            self.nodes, sdist, tdist, s[0], s[1], t[0], t[1], False, np.full(2 * m, -1, dtype=np.int64),
+            np.zeros(2 * m, dtype=np.int64), np.zeros(2 * m), self._indptr[:-1].copy(), np.diff(self._indptr),
+            self._indices, self._adj_w, np.zeros(2, dtype=np.int64), self._node, *geom[:-2],
+            i1, i1, i1, i1, i1, i1, f1, i1, i1, *geom[-2:])
         if not math.isfinite(g):
             return math.inf, []
         return self._path(s, t, pred)
 
 
 def prepare_shortest_paths(source: Scene | World | Sequence[Obstacle],
-                           tol: Tolerance | None = None) -> VisibilityGraph:
+                           tol: Tolerance | None = None):
     """The prepared shortest-path structure of a scene (or World, or obstacles): an object whose
     ``.query(start, goal) -> (length, path)`` answers any number of queries on those obstacles.
 
-    Preparation is O(n) (no graph edge is computed up front); each query computes what its own
-    search needs (see :class:`VisibilityGraph`). The stable entry point for prepared scenes.
+    It is a :class:`~bugnav.optimal.mesh.NavMesh`: the free space triangulated once (O(n log n)),
+    then each query a Polyanya search over the triangles, whose answers are this module's reduced
+    visibility graph's shortest paths (see ``docs/optimal.md``). The stable entry point for prepared
+    scenes.
 
     >>> from bugnav.world.scene import Scene
     >>> sp = prepare_shortest_paths(Scene((0, 0), (4, 0), [[(1, -1), (3, -1), (3, 1), (1, 1)]]))
     >>> sp.query((0, 0), (4, 0))[0], sp.query((0, 0), (0, 5))[0]
     (4.82842712474619, 5.0)
     """
-    return VisibilityGraph(source, tol)
+    from bugnav.optimal.mesh import NavMesh
+
+    return NavMesh(source, tol)
 
 
 def shortest_path(scene: Scene | World) -> tuple[float, list[Point]]:
@@ -1024,11 +993,11 @@ def shortest_path(scene: Scene | World) -> tuple[float, list[Point]]:
     Returns ``(length, path)`` with ``path`` a list of (x, y) from S to T (S and T included; the
     length is the polyline's), or ``(math.inf, [])`` when T cannot be reached (or S or T lies
     strictly inside an obstacle). The path may run along edges and touch vertices. A World is
-    accepted as well (its scene's S and T).
+    accepted as well (its scene's S and T). One query of :func:`prepare_shortest_paths`.
 
     >>> from bugnav.world.scene import Scene
     >>> shortest_path(Scene((0, 0), (4, 0), [[(1, -1), (3, -1), (3, 1), (1, 1)]]))[0]  # 2 + 2*sqrt(2)
     4.82842712474619
     """
     sc = scene.scene if isinstance(scene, World) else scene
-    return VisibilityGraph(scene).query(sc.start, sc.goal)
+    return prepare_shortest_paths(scene).query(sc.start, sc.goal)

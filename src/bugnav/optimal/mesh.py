@@ -1,0 +1,570 @@
+"""Exact Euclidean shortest paths by interval search over a navigation mesh (Polyanya).
+
+The free space is triangulated once (a constrained Delaunay triangulation of the obstacles' edges
+inside a box around them, ``pythoncdt``; the triangles inside obstacles are told apart by their
+depth, the number of constraint edges between them and the outside). A query is Polyanya's search
+(Cui, Harabor & Grastien, IJCAI 2017): a search node is a *root* (S, or an obstacle vertex the path
+turns at) and an *interval* of a mesh edge that the root sees, with the triangle behind it; its f
+value is the length to the root plus a lower bound on the rest through the interval (the target
+reflected across the interval's line when it lies on the root's side). Expanding a node projects
+the interval through its triangle: the parts of the triangle's other edges inside the cone from the
+root are *observable* successors (same root); the parts outside the cone, behind an interval end
+that is an obstacle corner, are *non-observable* successors rooted at that corner. A node whose
+root is a vertex of its triangle (a "fan": the path just turned there) sees the whole triangle.
+Roots reached again with a longer g are pruned (Polyanya's root-level pruning). Every turn is at an
+obstacle vertex, so the answer is the reduced visibility graph's (:mod:`bugnav.optimal.visibility`)
+shortest path; ``docs/optimal.md`` says what is compared with what, and how.
+
+Corners (vertices a path may turn at) are the obstacle vertices that are convex or straight in the
+tolerance's sense (:data:`~bugnav.optimal.visibility.KIND_CONVEX`, ``KIND_STRAIGHT``): the convex
+ones are the reduced graph's nodes; a path runs straight through a straight one (a zero turn, then
+dropped from the returned path). Every position comparison uses the scene's tolerance.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import threading
+from collections.abc import Sequence
+
+import numpy as np
+from numba import njit
+
+from bugnav.geometry.tolerance import Tolerance
+from bugnav.optimal.visibility import KIND_CONVEX, KIND_STRAIGHT, VisibilityGraph, _Geometry, _polyline_length
+from bugnav.world.scene import Obstacle, Point, Scene
+from bugnav.world.world import World
+
+BOX_MARGIN = 0.25  # the meshed box: the vertices' box grown by this fraction of its size (+ 1000 tol)
+SEED_CELLS = 64  # point location starts from the triangle of a coarse SEED_CELLS x SEED_CELLS grid
+NODE_CAP = 4096  # initial capacity of a query's search node arrays (grown by doubling)
+MAX_NODES_PER_TRIANGLE = 8  # a safety net: a search generating more nodes than this x triangles gives up
+
+# search node fields: nf[k] = (g, Lx, Ly, Rx, Ry), ni[k] = (root, va, vb, tri, parent, kind)
+# and the kind of node in ni[k, 5]
+NODE_CONE, NODE_FAN, NODE_TURN, NODE_TARGET = 0, 1, 2, 3
+
+
+@njit(cache=True)
+def _cross(ax, ay, bx, by):
+    return ax * by - ay * bx
+
+
+@njit(cache=True)
+def _seg_dist(px, py, ax, ay, bx, by):
+    """Distance from p to the closed segment ab."""
+    ex = bx - ax
+    ey = by - ay
+    ee = ex * ex + ey * ey
+    t = 0.0 if ee == 0.0 else ((px - ax) * ex + (py - ay) * ey) / ee
+    t = min(1.0, max(0.0, t))
+    qx = ax + t * ex - px
+    qy = ay + t * ey - py
+    return math.sqrt(qx * qx + qy * qy)
+
+
+@njit(cache=True)
+def _locate(px, py, t0, P, TV, TN):
+    """A triangle of the whole triangulation whose closed interior holds p (a walk from t0), or -1."""
+    t = t0
+    nt = TV.shape[0]
+    limit = 4 * int(math.sqrt(nt)) + 1000
+    for step in range(limit):
+        moved = False
+        for kk in range(3):
+            k = (kk + step) % 3  # a rotating first edge: the walk cannot cycle for long
+            a = TV[t, k]
+            b = TV[t, (k + 1) % 3]
+            if _cross(P[b, 0] - P[a, 0], P[b, 1] - P[a, 1], px - P[a, 0], py - P[a, 1]) < 0.0:
+                n = TN[t, k]
+                if n < 0:
+                    return -1
+                t = n
+                moved = True
+                break
+        if not moved:
+            return t
+    for t in range(nt):  # the walk did not settle: scan
+        inside = True
+        for k in range(3):
+            a = TV[t, k]
+            b = TV[t, (k + 1) % 3]
+            if _cross(P[b, 0] - P[a, 0], P[b, 1] - P[a, 1], px - P[a, 0], py - P[a, 1]) < 0.0:
+                inside = False
+                break
+        if inside:
+            return t
+    return -1
+
+
+@njit(cache=True)
+def _near_tris(px, py, t0, P, TV, TN, tol):
+    """The triangles whose closed interior is within tol of p: a breadth-first walk from t0 across
+    the edges within tol of p (one triangle when p is inside, two on an edge, a fan at a vertex)."""
+    out = [t0]
+    head = 0
+    while head < len(out):
+        t = out[head]
+        head += 1
+        for k in range(3):
+            a = TV[t, k]
+            b = TV[t, (k + 1) % 3]
+            n = TN[t, k]
+            if n < 0 or _seg_dist(px, py, P[a, 0], P[a, 1], P[b, 0], P[b, 1]) > tol:
+                continue
+            seen = False
+            for u in out:
+                if u == n:
+                    seen = True
+                    break
+            if not seen:
+                out.append(n)
+    return out
+
+
+@njit(cache=True)
+def _cut(rx, ry, qx, qy, ax, ay, bx, by, tol):
+    """Where the line from r through q meets the segment ab (clamped to it); within tol of an end,
+    that end exactly (so an interval that ends at a vertex is recognised as ending there)."""
+    dx = qx - rx
+    dy = qy - ry
+    ex = bx - ax
+    ey = by - ay
+    den = _cross(dx, dy, ex, ey)
+    s = 0.0 if den == 0.0 else _cross(dx, dy, rx - ax, ry - ay) / den  # a + s e on the line r + u d
+    s = min(1.0, max(0.0, s))
+    x = ax + s * ex
+    y = ay + s * ey
+    if math.hypot(x - ax, y - ay) <= tol:
+        return ax, ay
+    if math.hypot(x - bx, y - by) <= tol:
+        return bx, by
+    return x, y
+
+
+@njit(cache=True)
+def _h(rx, ry, lx, ly, qx, qy, tx, ty):
+    """Polyanya's heuristic: a lower bound on the length from root r through the interval [l, q]
+    (l the left end seen from r, q the right) to t; t reflected across the interval's line when it
+    lies on r's side."""
+    ex = qx - lx
+    ey = qy - ly
+    sr = _cross(ex, ey, rx - lx, ry - ly)
+    st = _cross(ex, ey, tx - lx, ty - ly)
+    if (sr > 0.0 and st > 0.0) or (sr < 0.0 and st < 0.0):
+        ee = ex * ex + ey * ey
+        if ee > 0.0:
+            k = 2.0 * st / ee
+            tx = tx + k * ey
+            ty = ty - k * ex
+    # within the cone from r (right ray r->q, left ray r->l)?
+    if _cross(qx - rx, qy - ry, tx - rx, ty - ry) < 0.0:  # right of the right ray
+        return math.hypot(qx - rx, qy - ry) + math.hypot(tx - qx, ty - qy)
+    if _cross(lx - rx, ly - ry, tx - rx, ty - ry) > 0.0:  # left of the left ray
+        return math.hypot(lx - rx, ly - ry) + math.hypot(tx - lx, ty - ly)
+    return math.hypot(tx - rx, ty - ry)
+
+
+@njit(cache=True)
+def _grow(nf, ni, cnt):
+    if cnt < nf.shape[0]:
+        return nf, ni
+    nf2 = np.empty((2 * nf.shape[0], nf.shape[1]))
+    ni2 = np.empty((2 * ni.shape[0], ni.shape[1]), dtype=np.int64)
+    nf2[:cnt] = nf[:cnt]
+    ni2[:cnt] = ni[:cnt]
+    return nf2, ni2
+
+
+@njit(cache=True)
+def _push(nf, ni, cnt, heap, root, rx, ry, g, lx, ly, qx, qy, va, vb, tri, parent, tx, ty, kind, tol):
+    """Append a search node (root, g, interval [l, q] on the edge va -> vb of triangle tri) and push it;
+    skipped when tri is -1 (the edge is an obstacle's) or the interval is a point (unless a fan).
+
+    ``kind``: NODE_CONE (an interval seen from the root), NODE_FAN (the root is an end of the edge: it
+    sees all of tri) or NODE_TURN (the root is an end of the edge and the path just turned there: it
+    sees the part of tri beyond the ray from the previous root, which (lx, ly) holds)."""
+    if tri < 0:
+        return nf, ni, cnt
+    if kind == NODE_CONE and math.hypot(qx - lx, qy - ly) <= tol:
+        return nf, ni, cnt
+    nf, ni = _grow(nf, ni, cnt)
+    nf[cnt, 0] = g
+    nf[cnt, 1] = lx
+    nf[cnt, 2] = ly
+    nf[cnt, 3] = qx
+    nf[cnt, 4] = qy
+    ni[cnt, 0] = root
+    ni[cnt, 1] = va
+    ni[cnt, 2] = vb
+    ni[cnt, 3] = tri
+    ni[cnt, 4] = parent
+    ni[cnt, 5] = kind
+    if kind != NODE_CONE:
+        h = math.hypot(tx - rx, ty - ry)
+    else:
+        h = _h(rx, ry, lx, ly, qx, qy, tx, ty)
+    heapq.heappush(heap, (g + h, cnt))
+    return nf, ni, cnt + 1
+
+
+@njit(cache=True)
+def _search(sx, sy, tx, ty, s_tris, t_tris, P, TV, NB, corner, W, tol, eps, max_nodes):
+    """Polyanya from s to t. Returns (node arrays, index of the target node or -1, nodes expanded): the
+    target node's g is the length, and its parent chain gives the roots (the turns) back to s."""
+    nv = P.shape[0]
+    nt = TV.shape[0]
+    nf = np.empty((NODE_CAP, 5))
+    ni = np.empty((NODE_CAP, 6), dtype=np.int64)
+    cnt = 0
+    heap = [(0.0, 0)]
+    heap.pop()
+    best = np.full(nv, np.inf)
+    turn_from = np.full(2 * nv, -2, dtype=np.int64)  # per (vertex, side): the root of the last turn made there
+    turn_g = np.full(2 * nv, np.inf)
+    is_t = np.zeros(nt, dtype=np.bool_)
+    for t in t_tris:
+        is_t[t] = True
+    # initial nodes: every edge of every triangle around s that does not hold s
+    for t in s_tris:
+        for k in range(3):
+            a = TV[t, k]
+            b = TV[t, (k + 1) % 3]
+            if _seg_dist(sx, sy, P[a, 0], P[a, 1], P[b, 0], P[b, 1]) <= tol:
+                continue
+            nf, ni, cnt = _push(nf, ni, cnt, heap, -1, sx, sy, 0.0, P[b, 0], P[b, 1], P[a, 0], P[a, 1], b, a,
+                                NB[t, k], -1, tx, ty, NODE_CONE, tol)
+    pops = 0
+    while len(heap) > 0:
+        f, u = heapq.heappop(heap)
+        if ni[u, 5] == NODE_TARGET:
+            return nf, ni, u, pops
+        g = nf[u, 0]
+        r = ni[u, 0]
+        if r >= 0 and g > best[r]:
+            continue  # root reached more cheaply since
+        pops += 1
+        if cnt > max_nodes:
+            return nf, ni, -2, pops  # a safety net: the caller answers with the visibility graph
+        rx = sx if r < 0 else P[r, 0]
+        ry = sy if r < 0 else P[r, 1]
+        lx = nf[u, 1]
+        ly = nf[u, 2]
+        qx = nf[u, 3]
+        qy = nf[u, 4]
+        pa = ni[u, 1]
+        pb = ni[u, 2]
+        tri = ni[u, 3]
+        k = 0
+        while TV[tri, k] != pa:
+            k += 1
+        pc = TV[tri, (k + 2) % 3]
+        nR = NB[tri, (k + 1) % 3]  # across pb -> pc
+        nL = NB[tri, (k + 2) % 3]  # across pc -> pa
+        fan = r == pa or r == pb
+        lv = lx == P[pa, 0] and ly == P[pa, 1] and corner[pa] and r != pa
+        qv = qx == P[pb, 0] and qy == P[pb, 1] and corner[pb] and r != pb
+        if is_t[tri]:  # t is in this triangle: the straight line, or round an interval end
+            dt = -1.0
+            via = r
+            if fan:
+                dt = g + math.hypot(tx - rx, ty - ry)
+            else:
+                dq = math.hypot(qx - rx, qy - ry)
+                dl = math.hypot(lx - rx, ly - ry)
+                c_r = _cross(qx - rx, qy - ry, tx - rx, ty - ry)
+                c_l = _cross(lx - rx, ly - ry, tx - rx, ty - ry)
+                if c_r < -tol * dq:
+                    if qv:
+                        dt = g + dq + math.hypot(tx - qx, ty - qy)
+                        via = pb
+                elif c_l > tol * dl:
+                    if lv:
+                        dt = g + dl + math.hypot(tx - lx, ty - ly)
+                        via = pa
+                else:
+                    dt = g + math.hypot(tx - rx, ty - ry)
+            if dt >= 0.0:
+                nf, ni = _grow(nf, ni, cnt)
+                nf[cnt, 0] = dt
+                ni[cnt, 0] = via
+                ni[cnt, 3] = tri
+                ni[cnt, 4] = u
+                ni[cnt, 5] = NODE_TARGET
+                heapq.heappush(heap, (dt, cnt))
+                cnt += 1
+            continue
+        if fan:  # the root is a vertex of this triangle: the edge opposite it, then on round the root
+            if ni[u, 5] == NODE_TURN:  # only beyond the ray from the previous root (in lx, ly) through r
+                dx = rx - lx
+                dy = ry - ly
+                if r == pb:  # a right turn: the part right of the ray, sweeping clockwise
+                    o_a = _cross(dx, dy, P[pa, 0] - rx, P[pa, 1] - ry)
+                    o_c = _cross(dx, dy, P[pc, 0] - rx, P[pc, 1] - ry)
+                    if o_a <= 0.0:
+                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pa, 0], P[pa, 1], P[pc, 0], P[pc, 1],
+                                            pa, pc, nL, u, tx, ty, NODE_CONE, tol)
+                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pc, 0], P[pc, 1], P[pb, 0], P[pb, 1],
+                                            pc, pb, nR, u, tx, ty, NODE_FAN, tol)
+                    elif o_c < 0.0:
+                        xx, xy = _cut(lx, ly, rx, ry, P[pa, 0], P[pa, 1], P[pc, 0], P[pc, 1], tol)
+                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, xx, xy, P[pc, 0], P[pc, 1],
+                                            pa, pc, nL, u, tx, ty, NODE_CONE, tol)
+                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pc, 0], P[pc, 1], P[pb, 0], P[pb, 1],
+                                            pc, pb, nR, u, tx, ty, NODE_FAN, tol)
+                    else:
+                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, lx, ly, P[pb, 0], P[pb, 1],
+                                            pc, pb, nR, u, tx, ty, NODE_TURN, tol)
+                else:  # a left turn at r == pa: the part left of the ray, sweeping counter-clockwise
+                    o_b = _cross(dx, dy, P[pb, 0] - rx, P[pb, 1] - ry)
+                    o_c = _cross(dx, dy, P[pc, 0] - rx, P[pc, 1] - ry)
+                    if o_b >= 0.0:
+                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pc, 0], P[pc, 1], P[pb, 0], P[pb, 1],
+                                            pc, pb, nR, u, tx, ty, NODE_CONE, tol)
+                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pa, 0], P[pa, 1], P[pc, 0], P[pc, 1],
+                                            pa, pc, nL, u, tx, ty, NODE_FAN, tol)
+                    elif o_c > 0.0:
+                        xx, xy = _cut(lx, ly, rx, ry, P[pb, 0], P[pb, 1], P[pc, 0], P[pc, 1], tol)
+                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pc, 0], P[pc, 1], xx, xy,
+                                            pc, pb, nR, u, tx, ty, NODE_CONE, tol)
+                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pa, 0], P[pa, 1], P[pc, 0], P[pc, 1],
+                                            pa, pc, nL, u, tx, ty, NODE_FAN, tol)
+                    else:
+                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, lx, ly, P[pa, 0], P[pa, 1],
+                                            pa, pc, nL, u, tx, ty, NODE_TURN, tol)
+            elif r == pa:
+                nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pc, 0], P[pc, 1], P[pb, 0], P[pb, 1], pc, pb,
+                                    nR, u, tx, ty, NODE_CONE, tol)
+                nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pa, 0], P[pa, 1], P[pc, 0], P[pc, 1], pa, pc,
+                                    nL, u, tx, ty, NODE_FAN, tol)
+            else:
+                nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pa, 0], P[pa, 1], P[pc, 0], P[pc, 1], pa, pc,
+                                    nL, u, tx, ty, NODE_CONE, tol)
+                nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pc, 0], P[pc, 1], P[pb, 0], P[pb, 1], pc, pb,
+                                    nR, u, tx, ty, NODE_FAN, tol)
+            continue
+        dq = math.hypot(qx - rx, qy - ry)
+        dl = math.hypot(lx - rx, ly - ry)
+        o_r = _cross(qx - rx, qy - ry, P[pc, 0] - rx, P[pc, 1] - ry) / dq  # pc left of the right ray > 0
+        o_l = _cross(lx - rx, ly - ry, P[pc, 0] - rx, P[pc, 1] - ry) / dl  # pc right of the left ray < 0
+        # the turns: a corner at an interval end that the ray from r passes with the obstacle on the turn's
+        # side (a taut path wraps round it), reached no more cheaply before
+        gq = g + dq
+        gl = g + dl
+        if qv and dq > 0.0:
+            wx = (qx - rx) / dq
+            wy = (qy - ry) / dq
+            qv = _cross(wx, wy, W[pb, 0], W[pb, 1]) <= eps and _cross(wx, wy, W[pb, 2], W[pb, 3]) <= eps
+        if lv and dl > 0.0:
+            wx = (lx - rx) / dl
+            wy = (ly - ry) / dl
+            lv = _cross(wx, wy, W[pa, 0], W[pa, 1]) >= -eps and _cross(wx, wy, W[pa, 2], W[pa, 3]) >= -eps
+        if qv:
+            key = 2 * pb
+            if gq > best[pb] or (turn_from[key] == r and turn_g[key] == gq):
+                qv = False  # reached more cheaply, or this very turn was made already (from a sibling)
+            else:
+                best[pb] = gq
+                turn_from[key] = r
+                turn_g[key] = gq
+        if lv:
+            key = 2 * pa + 1
+            if gl > best[pa] or (turn_from[key] == r and turn_g[key] == gl):
+                lv = False
+            else:
+                best[pa] = gl
+                turn_from[key] = r
+                turn_g[key] = gl
+        if o_r > tol and o_l < -tol:  # pc inside the cone: it splits the two far edges
+            xrx, xry = _cut(rx, ry, qx, qy, P[pb, 0], P[pb, 1], P[pc, 0], P[pc, 1], tol)
+            xlx, xly = _cut(rx, ry, lx, ly, P[pc, 0], P[pc, 1], P[pa, 0], P[pa, 1], tol)
+            nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pc, 0], P[pc, 1], xrx, xry, pc, pb, nR, u, tx, ty,
+                                NODE_CONE, tol)
+            nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, xlx, xly, P[pc, 0], P[pc, 1], pa, pc, nL, u, tx, ty,
+                                NODE_CONE, tol)
+            if qv:  # the ray r -> pb leaves the triangle at pb: the turn goes on beyond pb -> pc
+                nf, ni, cnt = _push(nf, ni, cnt, heap, pb, qx, qy, gq, rx, ry, qx, qy, pc, pb, nR, u, tx, ty,
+                                    NODE_TURN, tol)
+            if lv:
+                nf, ni, cnt = _push(nf, ni, cnt, heap, pa, lx, ly, gl, rx, ry, lx, ly, pa, pc, nL, u, tx, ty,
+                                    NODE_TURN, tol)
+        elif o_r <= tol:  # pc on or right of the right ray: the cone leaves through pc -> pa
+            xrx, xry = _cut(rx, ry, qx, qy, P[pc, 0], P[pc, 1], P[pa, 0], P[pa, 1], tol)
+            xlx, xly = _cut(rx, ry, lx, ly, P[pc, 0], P[pc, 1], P[pa, 0], P[pa, 1], tol)
+            nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, xlx, xly, xrx, xry, pa, pc, nL, u, tx, ty, NODE_CONE,
+                                tol)
+            if qv:  # the ray r -> pb crosses the triangle: the turn sees [xr, pc] and all beyond pb -> pc
+                nf, ni, cnt = _push(nf, ni, cnt, heap, pb, qx, qy, gq, P[pc, 0], P[pc, 1], P[pb, 0], P[pb, 1], pc, pb,
+                                    nR, u, tx, ty, NODE_FAN, tol)
+                nf, ni, cnt = _push(nf, ni, cnt, heap, pb, qx, qy, gq, xrx, xry, P[pc, 0], P[pc, 1], pa, pc, nL, u,
+                                    tx, ty, NODE_CONE, tol)
+            if lv:
+                nf, ni, cnt = _push(nf, ni, cnt, heap, pa, lx, ly, gl, rx, ry, lx, ly, pa, pc, nL, u, tx, ty,
+                                    NODE_TURN, tol)
+        else:  # pc on or left of the left ray: the cone leaves through pb -> pc
+            xrx, xry = _cut(rx, ry, qx, qy, P[pb, 0], P[pb, 1], P[pc, 0], P[pc, 1], tol)
+            xlx, xly = _cut(rx, ry, lx, ly, P[pb, 0], P[pb, 1], P[pc, 0], P[pc, 1], tol)
+            nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, xlx, xly, xrx, xry, pc, pb, nR, u, tx, ty, NODE_CONE,
+                                tol)
+            if qv:
+                nf, ni, cnt = _push(nf, ni, cnt, heap, pb, qx, qy, gq, rx, ry, qx, qy, pc, pb, nR, u, tx, ty,
+                                    NODE_TURN, tol)
+            if lv:  # the ray r -> pa crosses the triangle: the turn sees [pc, xl] and all beyond pc -> pa
+                nf, ni, cnt = _push(nf, ni, cnt, heap, pa, lx, ly, gl, P[pc, 0], P[pc, 1], xlx, xly, pc, pb, nR, u,
+                                    tx, ty, NODE_CONE, tol)
+                nf, ni, cnt = _push(nf, ni, cnt, heap, pa, lx, ly, gl, P[pa, 0], P[pa, 1], P[pc, 0], P[pc, 1], pa, pc,
+                                    nL, u, tx, ty, NODE_FAN, tol)
+    return nf, ni, -1, pops
+
+
+@njit(cache=True)
+def _roots(ni, u):
+    """The turns of the path ending at target node u, from s to t (mesh vertex ids)."""
+    out = []
+    last = -2
+    while u >= 0:
+        r = ni[u, 0]
+        if r >= 0 and r != last:
+            out.append(r)
+            last = r
+        u = ni[u, 4]
+    out.reverse()
+    return out
+
+
+# --------------------------------------------------------------------------------------------------
+# Python layer
+# --------------------------------------------------------------------------------------------------
+
+
+class NavMesh(_Geometry):
+    """Exact shortest paths among a set of obstacles by Polyanya over a triangulation of the free space.
+
+    ``NavMesh(scene)`` (or a :class:`World`, or a sequence of :class:`Obstacle`) prepares the geometry
+    of :class:`~bugnav.optimal.visibility.VisibilityGraph` (vertex arrays, wedges, the edge grid for the
+    exact segment test) and a constrained Delaunay triangulation of the obstacles' edges inside a box
+    around them (:data:`BOX_MARGIN`); :meth:`query` searches it (module docstring). Nothing is kept
+    between queries: each costs what its own search expands, and the answers do not depend on the
+    order of the queries.
+
+    Where the mesh cannot be built (obstacles that share a vertex or cross, which a validated scene
+    never has) or S or T lies outside its box, the query is the lazy visibility graph's
+    (``VisibilityGraph``, built on first need); ``mesh`` says whether the mesh exists.
+
+    Attributes
+    ----------
+    tol : the Tolerance used for every comparison
+    nodes : (m, 2) array, the convex vertices (the reduced visibility graph's nodes)
+    mesh : whether the triangulation was built
+    triangles : the number of free triangles
+    last_expanded : how many search nodes the last query expanded
+    """
+
+    def __init__(self, source: Scene | World | Sequence[Obstacle], tol: Tolerance | None = None):
+        super().__init__(source, tol)
+        self._source = source
+        self._fallback: VisibilityGraph | None = None
+        self._lock = threading.Lock()
+        self.last_expanded = 0
+        self.mesh = self._build_mesh()
+        self.triangles = int(self._free.sum()) if self.mesh else 0
+
+    def _build_mesh(self) -> bool:
+        import pythoncdt as cdt
+
+        verts = self._verts
+        n = len(verts)
+        if n == 0:
+            return False
+        lo = verts.min(axis=0)
+        hi = verts.max(axis=0)
+        margin = BOX_MARGIN * float(max(hi - lo)) + 1e3 * self.tol.length
+        x0, y0 = float(lo[0]) - margin, float(lo[1]) - margin
+        x1, y1 = float(hi[0]) + margin, float(hi[1]) + margin
+        box = np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]])
+        V = np.ascontiguousarray(np.vstack([verts, box]))
+        ring = np.arange(n, dtype=np.int64)
+        E = np.vstack([np.stack([ring, self._nxt], axis=1),
+                       np.array([[n, n + 1], [n + 1, n + 2], [n + 2, n + 3], [n + 3, n]])]).astype(np.uint32)
+        try:
+            tr = cdt.Triangulation(cdt.VertexInsertionOrder.AUTO, cdt.IntersectingConstraintEdges.NOT_ALLOWED, 0.0)
+            tr.insert_vertices(V)
+            tr.insert_edges(np.ascontiguousarray(E))
+            depth = np.asarray(tr.calculate_triangle_depths(), dtype=np.int64)
+        except RuntimeError:  # duplicate vertices, crossing edges: not a valid scene's obstacles
+            return False
+        pv = tr.vertices_array()
+        P = np.ascontiguousarray(np.stack([pv["x"], pv["y"]], axis=1).astype(np.float64))
+        if len(P) != n + 7 or not np.array_equal(P[3:], V):
+            return False  # the triangulation added or moved a vertex
+        ta = tr.triangles_array()
+        TV = ta["vertices"].astype(np.int64)
+        TN = ta["neighbors"].astype(np.int64)
+        TN[TN == cdt.NO_NEIGHBOR] = -1
+        free = depth % 2 == 1  # inside the box (one constraint crossed), not inside an obstacle
+        nb_depth = np.where(TN >= 0, depth[np.maximum(TN, 0)], -1)
+        NB = np.where(free[:, None] & (TN >= 0) & (nb_depth == depth[:, None]), TN, -1)
+        kind = np.concatenate([np.full(3, -9), self._kind, np.full(4, -9)])
+        self._P, self._TV, self._TN, self._NB, self._free = P, TV, TN, np.ascontiguousarray(NB), free
+        self._corner = (kind == KIND_CONVEX) | (kind == KIND_STRAIGHT)
+        self._straight = kind == KIND_STRAIGHT
+        self._W = np.ascontiguousarray(np.vstack([np.zeros((3, 4)), self._wedge, np.zeros((4, 4))]))
+        self._mbox = (x0, y0, x1, y1)
+        # point location seeds: the lowest-numbered triangle whose centroid falls in each coarse cell
+        c = P[TV].mean(axis=1)
+        cw = (x1 - x0) / SEED_CELLS
+        ch = (y1 - y0) / SEED_CELLS
+        ix = np.clip(((c[:, 0] - x0) / cw).astype(np.int64), 0, SEED_CELLS - 1)
+        iy = np.clip(((c[:, 1] - y0) / ch).astype(np.int64), 0, SEED_CELLS - 1)
+        seed = np.full(SEED_CELLS * SEED_CELLS, len(TV), dtype=np.int64)
+        np.minimum.at(seed, iy * SEED_CELLS + ix, np.arange(len(TV), dtype=np.int64))
+        seed[seed == len(TV)] = 0
+        self._seed = seed
+        return True
+
+    def _in_box(self, p: Point) -> bool:
+        x0, y0, x1, y1 = self._mbox
+        return x0 < p[0] < x1 and y0 < p[1] < y1
+
+    def _near(self, p: Point) -> np.ndarray:
+        """The free triangles within tol of p."""
+        x0, y0, x1, y1 = self._mbox
+        ix = min(max(int((p[0] - x0) / (x1 - x0) * SEED_CELLS), 0), SEED_CELLS - 1)
+        iy = min(max(int((p[1] - y0) / (y1 - y0) * SEED_CELLS), 0), SEED_CELLS - 1)
+        t0 = _locate(p[0], p[1], int(self._seed[iy * SEED_CELLS + ix]), self._P, self._TV, self._TN)
+        if t0 < 0:
+            return np.zeros(0, dtype=np.int64)
+        tris = np.array(_near_tris(p[0], p[1], t0, self._P, self._TV, self._TN, self.tol.length), dtype=np.int64)
+        return tris[self._free[tris]]
+
+    def _graph(self) -> VisibilityGraph:
+        with self._lock:
+            if self._fallback is None:
+                self._fallback = VisibilityGraph(self._source, self.tol)
+            return self._fallback
+
+    def query(self, s: Point, t: Point) -> tuple[float, list[Point]]:
+        """The shortest path from s to t: ``(length, [s, ..., t])``, or ``(math.inf, [])``."""
+        s = (float(s[0]), float(s[1]))
+        t = (float(t[0]), float(t[1]))
+        done = self._trivial(s, t)
+        if done is not None:
+            return done
+        if not self.mesh or not self._in_box(s) or not self._in_box(t):
+            return self._graph().query(s, t)
+        s_tris = self._near(s)
+        t_tris = self._near(t)
+        if not len(s_tris) or not len(t_tris):
+            return self._graph().query(s, t)
+        _, ni, u, pops = _search(s[0], s[1], t[0], t[1], s_tris, t_tris, self._P, self._TV, self._NB, self._corner,
+                                 self._W, self.tol.length, self.tol.angle,
+                                 MAX_NODES_PER_TRIANGLE * len(self._TV) + 100_000)
+        self.last_expanded = int(pops)
+        if u == -2:
+            return self._graph().query(s, t)
+        if u < 0:
+            return math.inf, []
+        P = self._P
+        path = [s] + [(float(P[r, 0]), float(P[r, 1])) for r in _roots(ni, u) if not self._straight[r]] + [t]
+        return _polyline_length(path), path
