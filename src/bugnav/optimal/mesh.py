@@ -178,14 +178,18 @@ def _grow(nf, ni, cnt):
 
 
 @njit(cache=True)
-def _push(nf, ni, cnt, heap, root, rx, ry, g, lx, ly, qx, qy, va, vb, tri, parent, tx, ty, kind, tol):
+def _push(nf, ni, cnt, heap, root, rx, ry, g, lx, ly, qx, qy, va, vb, tri, parent, tx, ty, kind, tol, skip, ub):
     """Append a search node (root, g, interval [l, q] on the edge va -> vb of triangle tri) and push it;
     skipped when tri is -1 (the edge is an obstacle's) or the interval is a point (unless a fan).
 
     ``kind``: NODE_CONE (an interval seen from the root), NODE_FAN (the root is an end of the edge: it
     sees all of tri) or NODE_TURN (the root is an end of the edge and the path just turned there: it
-    sees the part of tri beyond the ray from the previous root, which (lx, ly) holds)."""
-    if tri < 0:
+    sees the part of tri beyond the ray from the previous root, which (lx, ly) holds).
+
+    Also skipped: a node into a dead end (``skip[tri]``: a triangle whose only free neighbour is the one
+    the node comes from, and that does not hold t: nothing lies beyond it), and a node whose f is no
+    less than ``ub[0]``, the shortest way to t found so far."""
+    if tri < 0 or skip[tri]:
         return nf, ni, cnt
     if kind == NODE_CONE and math.hypot(qx - lx, qy - ly) <= tol:
         return nf, ni, cnt
@@ -205,27 +209,49 @@ def _push(nf, ni, cnt, heap, root, rx, ry, g, lx, ly, qx, qy, va, vb, tri, paren
         h = math.hypot(tx - rx, ty - ry)
     else:
         h = _h(rx, ry, lx, ly, qx, qy, tx, ty)
+    if g + h >= ub[0]:
+        return nf, ni, cnt
     heapq.heappush(heap, (g + h, cnt))
     return nf, ni, cnt + 1
 
 
 @njit(cache=True)
-def _search(sx, sy, tx, ty, s_tris, t_tris, P, TV, NB, corner, W, tol, eps, max_nodes):
+def _search(sx, sy, tx, ty, s_tris, t_tris, P, TV, NB, corner, W, tol, eps, max_nodes, best, turn_from, turn_g, is_t,
+            skip, dead):
     """Polyanya from s to t. Returns (node arrays, index of the target node or -1, nodes expanded): the
     target node's g is the length, and its parent chain gives the roots (the turns) back to s."""
-    nv = P.shape[0]
-    nt = TV.shape[0]
+    # best (per vertex), turn_from / turn_g (per vertex and side: the root and g of the last turn made
+    # there) and is_t come in reset (inf, -2, inf, False) and leave reset: only what the search touched
+    # is written back
+    touched = [0]
+    touched.pop()
+    ub = np.full(1, np.inf)
+    for t in t_tris:
+        is_t[t] = True
+        skip[t] = False
+    nf, ni, u, pops = _search_loop(sx, sy, tx, ty, s_tris, P, TV, NB, corner, W, tol, eps, max_nodes, best,
+                                   turn_from, turn_g, is_t, skip, ub, touched)
+    for v in touched:
+        best[v] = np.inf
+        turn_from[2 * v] = -2
+        turn_from[2 * v + 1] = -2
+        turn_g[2 * v] = np.inf
+        turn_g[2 * v + 1] = np.inf
+    for t in t_tris:
+        is_t[t] = False
+        skip[t] = dead[t]
+    return nf, ni, u, pops
+
+
+@njit(cache=True)
+def _search_loop(sx, sy, tx, ty, s_tris, P, TV, NB, corner, W, tol, eps, max_nodes, best, turn_from, turn_g, is_t,
+                 skip, ub, touched):
+    """The search of :func:`_search` (its scratch arrays given)."""
     nf = np.empty((NODE_CAP, 5))
     ni = np.empty((NODE_CAP, 6), dtype=np.int64)
     cnt = 0
     heap = [(0.0, 0)]
     heap.pop()
-    best = np.full(nv, np.inf)
-    turn_from = np.full(2 * nv, -2, dtype=np.int64)  # per (vertex, side): the root of the last turn made there
-    turn_g = np.full(2 * nv, np.inf)
-    is_t = np.zeros(nt, dtype=np.bool_)
-    for t in t_tris:
-        is_t[t] = True
     # initial nodes: every edge of every triangle around s that does not hold s
     for t in s_tris:
         for k in range(3):
@@ -234,7 +260,7 @@ def _search(sx, sy, tx, ty, s_tris, t_tris, P, TV, NB, corner, W, tol, eps, max_
             if _seg_dist(sx, sy, P[a, 0], P[a, 1], P[b, 0], P[b, 1]) <= tol:
                 continue
             nf, ni, cnt = _push(nf, ni, cnt, heap, -1, sx, sy, 0.0, P[b, 0], P[b, 1], P[a, 0], P[a, 1], b, a,
-                                NB[t, k], -1, tx, ty, NODE_CONE, tol)
+                                NB[t, k], -1, tx, ty, NODE_CONE, tol, skip, ub)
     pops = 0
     while len(heap) > 0:
         f, u = heapq.heappop(heap)
@@ -285,7 +311,8 @@ def _search(sx, sy, tx, ty, s_tris, t_tris, P, TV, NB, corner, W, tol, eps, max_
                         via = pa
                 else:
                     dt = g + math.hypot(tx - rx, ty - ry)
-            if dt >= 0.0:
+            if dt >= 0.0 and dt < ub[0]:
+                ub[0] = dt
                 nf, ni = _grow(nf, ni, cnt)
                 nf[cnt, 0] = dt
                 ni[cnt, 0] = via
@@ -304,45 +331,45 @@ def _search(sx, sy, tx, ty, s_tris, t_tris, P, TV, NB, corner, W, tol, eps, max_
                     o_c = _cross(dx, dy, P[pc, 0] - rx, P[pc, 1] - ry)
                     if o_a <= 0.0:
                         nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pa, 0], P[pa, 1], P[pc, 0], P[pc, 1],
-                                            pa, pc, nL, u, tx, ty, NODE_CONE, tol)
+                                            pa, pc, nL, u, tx, ty, NODE_CONE, tol, skip, ub)
                         nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pc, 0], P[pc, 1], P[pb, 0], P[pb, 1],
-                                            pc, pb, nR, u, tx, ty, NODE_FAN, tol)
+                                            pc, pb, nR, u, tx, ty, NODE_FAN, tol, skip, ub)
                     elif o_c < 0.0:
                         xx, xy = _cut(lx, ly, rx, ry, P[pa, 0], P[pa, 1], P[pc, 0], P[pc, 1], tol)
                         nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, xx, xy, P[pc, 0], P[pc, 1],
-                                            pa, pc, nL, u, tx, ty, NODE_CONE, tol)
+                                            pa, pc, nL, u, tx, ty, NODE_CONE, tol, skip, ub)
                         nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pc, 0], P[pc, 1], P[pb, 0], P[pb, 1],
-                                            pc, pb, nR, u, tx, ty, NODE_FAN, tol)
+                                            pc, pb, nR, u, tx, ty, NODE_FAN, tol, skip, ub)
                     else:
                         nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, lx, ly, P[pb, 0], P[pb, 1],
-                                            pc, pb, nR, u, tx, ty, NODE_TURN, tol)
+                                            pc, pb, nR, u, tx, ty, NODE_TURN, tol, skip, ub)
                 else:  # a left turn at r == pa: the part left of the ray, sweeping counter-clockwise
                     o_b = _cross(dx, dy, P[pb, 0] - rx, P[pb, 1] - ry)
                     o_c = _cross(dx, dy, P[pc, 0] - rx, P[pc, 1] - ry)
                     if o_b >= 0.0:
                         nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pc, 0], P[pc, 1], P[pb, 0], P[pb, 1],
-                                            pc, pb, nR, u, tx, ty, NODE_CONE, tol)
+                                            pc, pb, nR, u, tx, ty, NODE_CONE, tol, skip, ub)
                         nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pa, 0], P[pa, 1], P[pc, 0], P[pc, 1],
-                                            pa, pc, nL, u, tx, ty, NODE_FAN, tol)
+                                            pa, pc, nL, u, tx, ty, NODE_FAN, tol, skip, ub)
                     elif o_c > 0.0:
                         xx, xy = _cut(lx, ly, rx, ry, P[pb, 0], P[pb, 1], P[pc, 0], P[pc, 1], tol)
                         nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pc, 0], P[pc, 1], xx, xy,
-                                            pc, pb, nR, u, tx, ty, NODE_CONE, tol)
+                                            pc, pb, nR, u, tx, ty, NODE_CONE, tol, skip, ub)
                         nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pa, 0], P[pa, 1], P[pc, 0], P[pc, 1],
-                                            pa, pc, nL, u, tx, ty, NODE_FAN, tol)
+                                            pa, pc, nL, u, tx, ty, NODE_FAN, tol, skip, ub)
                     else:
                         nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, lx, ly, P[pa, 0], P[pa, 1],
-                                            pa, pc, nL, u, tx, ty, NODE_TURN, tol)
+                                            pa, pc, nL, u, tx, ty, NODE_TURN, tol, skip, ub)
             elif r == pa:
                 nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pc, 0], P[pc, 1], P[pb, 0], P[pb, 1], pc, pb,
-                                    nR, u, tx, ty, NODE_CONE, tol)
+                                    nR, u, tx, ty, NODE_CONE, tol, skip, ub)
                 nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pa, 0], P[pa, 1], P[pc, 0], P[pc, 1], pa, pc,
-                                    nL, u, tx, ty, NODE_FAN, tol)
+                                    nL, u, tx, ty, NODE_FAN, tol, skip, ub)
             else:
                 nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pa, 0], P[pa, 1], P[pc, 0], P[pc, 1], pa, pc,
-                                    nL, u, tx, ty, NODE_CONE, tol)
+                                    nL, u, tx, ty, NODE_CONE, tol, skip, ub)
                 nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pc, 0], P[pc, 1], P[pb, 0], P[pb, 1], pc, pb,
-                                    nR, u, tx, ty, NODE_FAN, tol)
+                                    nR, u, tx, ty, NODE_FAN, tol, skip, ub)
             continue
         dq = math.hypot(qx - rx, qy - ry)
         dl = math.hypot(lx - rx, ly - ry)
@@ -365,6 +392,8 @@ def _search(sx, sy, tx, ty, s_tris, t_tris, P, TV, NB, corner, W, tol, eps, max_
             if gq > best[pb] or (turn_from[key] == r and turn_g[key] == gq):
                 qv = False  # reached more cheaply, or this very turn was made already (from a sibling)
             else:
+                if best[pb] == np.inf:
+                    touched.append(pb)
                 best[pb] = gq
                 turn_from[key] = r
                 turn_g[key] = gq
@@ -373,6 +402,8 @@ def _search(sx, sy, tx, ty, s_tris, t_tris, P, TV, NB, corner, W, tol, eps, max_
             if gl > best[pa] or (turn_from[key] == r and turn_g[key] == gl):
                 lv = False
             else:
+                if best[pa] == np.inf:
+                    touched.append(pa)
                 best[pa] = gl
                 turn_from[key] = r
                 turn_g[key] = gl
@@ -380,41 +411,41 @@ def _search(sx, sy, tx, ty, s_tris, t_tris, P, TV, NB, corner, W, tol, eps, max_
             xrx, xry = _cut(rx, ry, qx, qy, P[pb, 0], P[pb, 1], P[pc, 0], P[pc, 1], tol)
             xlx, xly = _cut(rx, ry, lx, ly, P[pc, 0], P[pc, 1], P[pa, 0], P[pa, 1], tol)
             nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pc, 0], P[pc, 1], xrx, xry, pc, pb, nR, u, tx, ty,
-                                NODE_CONE, tol)
+                                NODE_CONE, tol, skip, ub)
             nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, xlx, xly, P[pc, 0], P[pc, 1], pa, pc, nL, u, tx, ty,
-                                NODE_CONE, tol)
+                                NODE_CONE, tol, skip, ub)
             if qv:  # the ray r -> pb leaves the triangle at pb: the turn goes on beyond pb -> pc
                 nf, ni, cnt = _push(nf, ni, cnt, heap, pb, qx, qy, gq, rx, ry, qx, qy, pc, pb, nR, u, tx, ty,
-                                    NODE_TURN, tol)
+                                    NODE_TURN, tol, skip, ub)
             if lv:
                 nf, ni, cnt = _push(nf, ni, cnt, heap, pa, lx, ly, gl, rx, ry, lx, ly, pa, pc, nL, u, tx, ty,
-                                    NODE_TURN, tol)
+                                    NODE_TURN, tol, skip, ub)
         elif o_r <= tol:  # pc on or right of the right ray: the cone leaves through pc -> pa
             xrx, xry = _cut(rx, ry, qx, qy, P[pc, 0], P[pc, 1], P[pa, 0], P[pa, 1], tol)
             xlx, xly = _cut(rx, ry, lx, ly, P[pc, 0], P[pc, 1], P[pa, 0], P[pa, 1], tol)
             nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, xlx, xly, xrx, xry, pa, pc, nL, u, tx, ty, NODE_CONE,
-                                tol)
+                                tol, skip, ub)
             if qv:  # the ray r -> pb crosses the triangle: the turn sees [xr, pc] and all beyond pb -> pc
                 nf, ni, cnt = _push(nf, ni, cnt, heap, pb, qx, qy, gq, P[pc, 0], P[pc, 1], P[pb, 0], P[pb, 1], pc, pb,
-                                    nR, u, tx, ty, NODE_FAN, tol)
+                                    nR, u, tx, ty, NODE_FAN, tol, skip, ub)
                 nf, ni, cnt = _push(nf, ni, cnt, heap, pb, qx, qy, gq, xrx, xry, P[pc, 0], P[pc, 1], pa, pc, nL, u,
-                                    tx, ty, NODE_CONE, tol)
+                                    tx, ty, NODE_CONE, tol, skip, ub)
             if lv:
                 nf, ni, cnt = _push(nf, ni, cnt, heap, pa, lx, ly, gl, rx, ry, lx, ly, pa, pc, nL, u, tx, ty,
-                                    NODE_TURN, tol)
+                                    NODE_TURN, tol, skip, ub)
         else:  # pc on or left of the left ray: the cone leaves through pb -> pc
             xrx, xry = _cut(rx, ry, qx, qy, P[pb, 0], P[pb, 1], P[pc, 0], P[pc, 1], tol)
             xlx, xly = _cut(rx, ry, lx, ly, P[pb, 0], P[pb, 1], P[pc, 0], P[pc, 1], tol)
             nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, xlx, xly, xrx, xry, pc, pb, nR, u, tx, ty, NODE_CONE,
-                                tol)
+                                tol, skip, ub)
             if qv:
                 nf, ni, cnt = _push(nf, ni, cnt, heap, pb, qx, qy, gq, rx, ry, qx, qy, pc, pb, nR, u, tx, ty,
-                                    NODE_TURN, tol)
+                                    NODE_TURN, tol, skip, ub)
             if lv:  # the ray r -> pa crosses the triangle: the turn sees [pc, xl] and all beyond pc -> pa
                 nf, ni, cnt = _push(nf, ni, cnt, heap, pa, lx, ly, gl, P[pc, 0], P[pc, 1], xlx, xly, pc, pb, nR, u,
-                                    tx, ty, NODE_CONE, tol)
+                                    tx, ty, NODE_CONE, tol, skip, ub)
                 nf, ni, cnt = _push(nf, ni, cnt, heap, pa, lx, ly, gl, P[pa, 0], P[pa, 1], P[pc, 0], P[pc, 1], pa, pc,
-                                    nL, u, tx, ty, NODE_FAN, tol)
+                                    nL, u, tx, ty, NODE_FAN, tol, skip, ub)
     return nf, ni, -1, pops
 
 
@@ -510,6 +541,14 @@ class NavMesh(_Geometry):
         self._corner = (kind == KIND_CONVEX) | (kind == KIND_STRAIGHT)
         self._straight = kind == KIND_STRAIGHT
         self._W = np.ascontiguousarray(np.vstack([np.zeros((3, 4)), self._wedge, np.zeros((4, 4))]))
+        # dead ends: free triangles with one free neighbour; and the search's scratch, kept reset
+        self._dead = free & ((NB >= 0).sum(axis=1) == 1)
+        self._skip = self._dead.copy()
+        nv = len(P)
+        self._best = np.full(nv, np.inf)
+        self._turn_from = np.full(2 * nv, -2, dtype=np.int64)
+        self._turn_g = np.full(2 * nv, np.inf)
+        self._is_t = np.zeros(len(TV), dtype=np.bool_)
         self._mbox = (x0, y0, x1, y1)
         # point location seeds: the lowest-numbered triangle whose centroid falls in each coarse cell
         c = P[TV].mean(axis=1)
@@ -542,7 +581,7 @@ class NavMesh(_Geometry):
         with self._lock:
             if self._fallback is None:
                 self._fallback = VisibilityGraph(self._source, self.tol)
-            return self._fallback
+        return self._fallback
 
     def query(self, s: Point, t: Point) -> tuple[float, list[Point]]:
         """The shortest path from s to t: ``(length, [s, ..., t])``, or ``(math.inf, [])``."""
@@ -557,9 +596,11 @@ class NavMesh(_Geometry):
         t_tris = self._near(t)
         if not len(s_tris) or not len(t_tris):
             return self._graph().query(s, t)
-        _, ni, u, pops = _search(s[0], s[1], t[0], t[1], s_tris, t_tris, self._P, self._TV, self._NB, self._corner,
-                                 self._W, self.tol.length, self.tol.angle,
-                                 MAX_NODES_PER_TRIANGLE * len(self._TV) + 100_000)
+        with self._lock:  # the scratch arrays are shared
+            _, ni, u, pops = _search(s[0], s[1], t[0], t[1], s_tris, t_tris, self._P, self._TV, self._NB,
+                                     self._corner, self._W, self.tol.length, self.tol.angle,
+                                     MAX_NODES_PER_TRIANGLE * len(self._TV) + 100_000, self._best, self._turn_from,
+                                     self._turn_g, self._is_t, self._skip, self._dead)
         self.last_expanded = int(pops)
         if u == -2:
             return self._graph().query(s, t)
