@@ -16,7 +16,7 @@
    maps small enough with ``--full``.
 
     .venv/bin/python benchmarks/bench_optimal.py [--runs 7] [--peer-runs 3] [--maps ...] [--full] [--maps-only]
-        [--queries N] [--check N]
+        [--queries N] [--check N] [--skip-cold]
 """
 
 from __future__ import annotations
@@ -256,14 +256,16 @@ def main() -> None:
                     help="scenarios whose lengths are compared with the visibility graph (first process; 0: none)")
     ap.add_argument("--full", action="store_true", help="also time the old full graph on the smaller maps")
     ap.add_argument("--maps-only", action="store_true", help="only the MovingAI rows (no first call, no fields)")
+    ap.add_argument("--skip-cold", action="store_true", help="no first-call (empty numba cache) measurement")
     args = ap.parse_args()
     print("load average (1, 5, 15 min): " + ", ".join(f"{x:.2f}" for x in os.getloadavg())
           + f" on {os.cpu_count()} cores")
     if args.maps_only:
         bench_maps(args.maps, args.queries, args.map_runs, args.full, args.check)
         return
-    cold, cached = first_call_times()
-    print(f"numba first call: {cold:.2f} s with an empty cache (compile), {cached:.2f} s from the cache")
+    if not args.skip_cold:
+        cold, cached = first_call_times()
+        print(f"numba first call: {cold:.2f} s with an empty cache (compile), {cached:.2f} s from the cache")
     shortest_path(random_convex_scene(10, 0))  # warm in this process
 
     print()

@@ -609,3 +609,36 @@ class NavMesh(_Geometry):
         P = self._P
         path = [s] + [(float(P[r, 0]), float(P[r, 1])) for r in _roots(ni, u) if not self._straight[r]] + [t]
         return _polyline_length(path), path
+
+
+def prepare_shortest_paths(source: Scene | World | Sequence[Obstacle], tol: Tolerance | None = None) -> NavMesh:
+    """The prepared shortest-path structure of a scene (or World, or obstacles): an object whose
+    ``.query(start, goal) -> (length, path)`` answers any number of queries on those obstacles.
+
+    It is a :class:`NavMesh`: the free space triangulated once (O(n log n)), then each query a
+    Polyanya search over the triangles, whose answers are the reduced visibility graph's shortest
+    paths (:mod:`bugnav.optimal.visibility`; see ``docs/optimal.md``). The stable entry point for
+    prepared scenes.
+
+    >>> from bugnav.world.scene import Scene
+    >>> sp = prepare_shortest_paths(Scene((0, 0), (4, 0), [[(1, -1), (3, -1), (3, 1), (1, 1)]]))
+    >>> sp.query((0, 0), (4, 0))[0], sp.query((0, 0), (0, 5))[0]
+    (4.82842712474619, 5.0)
+    """
+    return NavMesh(source, tol)
+
+
+def shortest_path(scene: Scene | World) -> tuple[float, list[Point]]:
+    """The exact Euclidean shortest path from ``scene.start`` to ``scene.goal``.
+
+    Returns ``(length, path)`` with ``path`` a list of (x, y) from S to T (S and T included; the
+    length is the polyline's), or ``(math.inf, [])`` when T cannot be reached (or S or T lies
+    strictly inside an obstacle). The path may run along edges and touch vertices. A World is
+    accepted as well (its scene's S and T). One query of :func:`prepare_shortest_paths`.
+
+    >>> from bugnav.world.scene import Scene
+    >>> shortest_path(Scene((0, 0), (4, 0), [[(1, -1), (3, -1), (3, 1), (1, 1)]]))[0]  # 2 + 2*sqrt(2)
+    4.82842712474619
+    """
+    sc = scene.scene if isinstance(scene, World) else scene
+    return prepare_shortest_paths(scene).query(sc.start, sc.goal)
