@@ -18,7 +18,7 @@ pytestmark = pytest.mark.skipif(not jit.HAVE_NUMBA, reason="numba kernels")
 def test_warm_runs_every_planner_and_kernel():
     times = warm_kernels()
     assert set(bugnav.planners().names()) <= set(times) and {"shortest_path", "validation sweep",
-                                                              "ray caster"} <= set(times)
+                                                              "ray caster", "scene generation"} <= set(times)
 
 
 def test_a_fresh_cache_compiles_with_one_notice_and_keeps_it_off_the_wall_time(tmp_path):

@@ -58,6 +58,11 @@ def warm_kernels() -> dict[str, float]:
 
     RayCaster.for_world(prep.world).cast((0.0, 3.0), np.linspace(0.0, 6.0, 8))
     times["ray caster"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    from bugnav.scenes.generators import generate
+
+    generate("random_convex", 0, 1)  # the placement kernel of the generators
+    times["scene generation"] = time.perf_counter() - t0
     return times
 
 
