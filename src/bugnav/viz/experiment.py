@@ -1,5 +1,5 @@
-"""Figures of the M-Bug experiment (:mod:`bugnav.bench.experiments.mbug`): paths overlaid per environment, and
-bar charts of distance and time per planner per environment (like the paper's Figs. 20 and 21).
+"""Figures of the M-Bug experiment (:mod:`bugnav.bench.experiments.mbug`): one panel per planner per
+environment (small multiples, the run pictures' conventions of :mod:`bugnav.viz.plot`), and bar charts of distance and time per planner per environment (like the paper's Figs. 20 and 21).
 
 Drawn from the plain data of an :class:`~bugnav.bench.experiments.mbug.Experiment` on the Agg canvas (no
 pyplot). The first run of each cell (the first seed) is the one drawn.
@@ -17,8 +17,8 @@ from matplotlib.figure import Figure
 
 from bugnav.bench.experiments.mbug import LABELS, Experiment
 from bugnav.bench.experiments.mbug_paper import paper_env
-from bugnav.types import REACHED
-from bugnav.viz.plot import draw_scene, planner_color, save, scene_extent
+from bugnav.sim.result import Result
+from bugnav.viz.plot import planner_color, plot_runs_grid, save
 
 OPT_POINT_COLOR = "#111111"
 OPT_DISK_COLOR = "#000000"
@@ -35,47 +35,37 @@ def _color(planner: str, k: int) -> str:
     return planner_color(planner, k)
 
 
+def _as_result(rec, scene) -> Result:
+    """A run record of the experiment as the :class:`~bugnav.sim.result.Result` the run pictures draw."""
+    return Result(planner=rec.planner, scene=scene.name, outcome=rec.outcome, path=list(rec.path),
+                  path_length=rec.path_length, hit_points=list(rec.hit_points),
+                  leave_points=list(rec.leave_points), D=scene.D, bound=None, universal_lower_bound=None,
+                  wall_time=rec.wall_time, reason=rec.reason, extra={"sim_time": rec.sim_time})
+
+
 def plot_environment(exp: Experiment, env: str, out: str | os.PathLike | None = None,
-                     figsize: tuple[float, float] = (7.5, 8.2), dpi: int = 100):
-    """One environment with every planner's path (first seed), the point optimum (solid black, thin)
-    and the disk optimum (dashed grey). Unreached runs end with an X. Returns the Figure."""
+                     figsize: tuple[float, float] | None = None, dpi: int = 100):
+    """One environment as small multiples: one panel per planner (its first seed's run), every panel
+    the same view and scale, titled with the planner, the outcome and the length (and why a run that
+    did not reach T ended), each with the point optimum (thin black) and the disk optimum (dotted) -
+    :func:`bugnav.viz.plot.plot_runs_grid`, the run pictures' conventions (an unreached run ends with
+    an X; labels never overlap; one legend under the panels). Returns the Figure."""
     info = next(e for e in exp.envs if e.index == env)
-    fig, (ax,) = _figure(figsize, dpi)
-    draw_scene(ax, info.scene)
-    paths = []
-    n = len(exp.planners)
-    for k, p in enumerate(exp.planners):
-        rec = exp.cell(p, env).runs[0]
-        pts = np.asarray(rec.path, dtype=float)
-        paths.append(rec.path)
-        lw = 1.2 + 0.5 * (n - 1 - k)  # the first planners drawn widest, so shared stretches stay visible
-        state = f"{rec.path_length:.2f} m, {rec.sim_time:.1f} s" if rec.outcome == REACHED else \
-            f"{rec.outcome} after {rec.path_length:.2f} m"
-        ax.plot(pts[:, 0], pts[:, 1], color=_color(p, k), linewidth=lw, zorder=4, solid_joinstyle="round",
-                label=f"{LABELS[p]}: {state}")
-        if rec.outcome != REACHED:
-            ax.plot([pts[-1, 0]], [pts[-1, 1]], marker="X", markersize=10, color=_color(p, k),
-                    markeredgecolor="black", linestyle="none", zorder=7)
+    results = [_as_result(exp.cell(p, env).runs[0], info.scene) for p in exp.planners]
+    overlays = []
     if info.optimal_point_path:
-        q = np.asarray(info.optimal_point_path, dtype=float)
-        ax.plot(q[:, 0], q[:, 1], color=OPT_POINT_COLOR, linewidth=0.8, zorder=5,
-                label=f"optimum (point): {info.optimal_point:.2f} m")
+        overlays.append((info.optimal_point_path, {"color": OPT_POINT_COLOR, "linewidth": 0.7,
+                                                   "label": f"optimum (point): {info.optimal_point:.2f} m"}))
     if info.optimal_disk_path:
-        q = np.asarray(info.optimal_disk_path, dtype=float)
-        ax.plot(q[:, 0], q[:, 1], color=OPT_DISK_COLOR, linewidth=1.5, linestyle=(0, (1, 1.5)), zorder=5,
-                label=f"optimum (disk r={info.disk_radius:g} m): {info.optimal_disk:.2f} m")
-    xmin, xmax, ymin, ymax = scene_extent(info.scene, paths, pad=0.02)
-    ax.set_xlim(xmin, xmax)
-    ax.set_ylim(ymin, ymax)
-    ax.set_aspect("equal", adjustable="box")
-    ax.grid(True, linewidth=0.3, alpha=0.5)
+        overlays.append((info.optimal_disk_path, {
+            "color": OPT_DISK_COLOR, "linewidth": 1.1, "linestyle": (0, (1, 1.5)),
+            "label": f"optimum (disk r={info.disk_radius:g} m): {info.optimal_disk:.2f} m"}))
     desc = str(info.scene.meta.get("description", "")) if info.scene.meta else ""
-    short = textwrap.wrap(desc.split(":", 1)[-1].strip(), width=95, max_lines=2, placeholder=" ...")
-    ax.set_title("\n".join([f"Environment {env} ({info.scene.name})", *short]), fontsize=9)
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.04), ncol=2, fontsize=8, framealpha=0.9)
-    if out is not None:
-        save(fig, out)
-    return fig
+    short = textwrap.wrap(desc.split(":", 1)[-1].strip(), width=60, max_lines=3, placeholder=" ...")
+    title = "\n".join([f"Environment {env} ({info.scene.name}), seed {exp.cell(exp.planners[0], env).runs[0].seed}",
+                        *short])
+    return plot_runs_grid(info.scene, results, out=out, title=title, figsize=figsize, dpi=dpi,
+                          overlays=overlays)
 
 
 def _bars(ax, exp: Experiment, attr: str, ylabel: str, refs: dict[str, float | None], ref_label: str,

@@ -68,6 +68,7 @@ PLANNER_COLORS = {
     "bug1": "#1f77b4", "bug2": "#ff7f0e", "alg1": "#2ca02c", "alg2": "#9467bd",
     "distbug": "#8c564b", "tangentbug": "#e377c2", "kbug": "#17becf", "pointbug": "#bcbd22",
     "bug0": "#7f7f7f", "mbug": "#d62728", "vfh": "#393b79", "vfh+": "#637939", "vfhplus": "#637939",
+    "vfhstar": "#e6550d",
 }
 _FALLBACK = ["#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#17becf", "#bcbd22"]
 
@@ -646,13 +647,15 @@ def grid_shape(n: int, aspect: float) -> tuple[int, int]:
 
 def plot_runs_grid(scene: Scene, results: Sequence[Result], out: str | os.PathLike | None = None,
                    title: str | None = None, figsize: tuple[float, float] | None = None, dpi: int = 100,
-                   legend: bool = True):
+                   legend: bool = True, overlays: Sequence[tuple[Sequence[Sequence[float]], dict[str, Any]]] = ()):
     """Small multiples: one panel per run (same view, same scale), titled with the run's planner,
-    outcome and length; one legend for all, under the panels. Returns the Figure."""
+    outcome and length; one legend for all, under the panels. ``overlays``: (path, matplotlib line
+    keywords, with its ``label``) drawn in every panel under the run (e.g. an optimum), and named once
+    in the legend. Returns the Figure."""
     results = list(results)
     n = max(len(results), 1)
     free = free_area(scene)
-    extent = view_extent(scene, [r.path for r in results], free=free)
+    extent = view_extent(scene, [r.path for r in results] + [q for q, _ in overlays], free=free)
     aspect = float(np.clip((extent[3] - extent[2]) / max(extent[1] - extent[0], 1e-300), 0.35, 2.5))
     rows, cols = grid_shape(n, aspect)
     if figsize is None:
@@ -675,6 +678,10 @@ def plot_runs_grid(scene: Scene, results: Sequence[Result], out: str | os.PathLi
             ax.xaxis.set_major_formatter(NullFormatter())
         if k % cols:
             ax.yaxis.set_major_formatter(NullFormatter())
+        for q, style in overlays:
+            a = np.asarray([p[:2] for p in q], dtype=float)
+            if len(a):
+                ax.plot(a[:, 0], a[:, 1], zorder=3, **style)
         line = draw_path(ax, r, planner_color(r.planner, k), label=run_label(r), end_size=_SIZE["X"] * 0.8)
         if line is not None:
             m.lines.append((line, 1.0))
@@ -687,10 +694,11 @@ def plot_runs_grid(scene: Scene, results: Sequence[Result], out: str | os.PathLi
         maps.append(m)
     fig.suptitle(title if title is not None else run_title(scene, results), fontsize=11)
     if legend and maps:
-        handles = _legend_handles(maps[0].ax)
+        names = {style.get("label") for _, style in overlays}
+        handles = [ln for ln in maps[0].ax.get_lines() if ln.get_label() in names] + _legend_handles(maps[0].ax)
         if any(r.outcome != "reached" and r.path for r in results):
             handles.append(_proxy("X", "#bbbbbb", "run ended here (T not reached)"))
-        _outside_legend(fig, maps[0].ax, handles, True, ncol=len(handles))
+        _outside_legend(fig, maps[0].ax, handles, True, ncol=min(len(handles), 3) if overlays else len(handles))
     _finish(fig, maps, True)
     if out is not None:
         save(fig, out)
