@@ -50,12 +50,10 @@ class Bug2Vehicle(FollowingBug):
             return None
         # the way to T is free of the followed obstacle (another obstacle ahead makes the next H_i)
         dT = obs.goal_distance()
-        i_wall = self.wf.nearest(obs.pose, sc.px, sc.py, sc.hit, self.side)
-        if i_wall >= 0:
-            mask = sc.hit & sc.run_of(i_wall, self.gap)
-            f, i = free_distance(sc.px, sc.py, mask, sc.x, sc.y, obs.goal_bearing(), self.hw, dT, sc.spread)
-            if i >= 0 and f < min(self.free_ahead, dT):
-                return None
+        mask = self.track.followed(sc, self.side)  # the followed obstacle's returns
+        f, i = free_distance(sc.px, sc.py, mask, sc.x, sc.y, obs.goal_bearing(), self.hw, dT, sc.spread)
+        if i >= 0 and f < min(self.free_ahead, dT):
+            return None
         return f"M-line crossed at ({Q[0]:.3f}, {Q[1]:.3f}), way to T free"
 
 

@@ -1,10 +1,14 @@
 """Motion to goal and wall following with a hit point H_i: the base of the vehicle's Bug2 and
-DistBug, and the loop test that ends a complete planner's run ``unreachable`` - or ``failed``
-("loop") when the lap passed a gap the disk fits through (:mod:`bugnav.planners.vehicle.gaps`)."""
+DistBug, the boundary tracker all three vehicle Bugs follow with (:class:`WallTrack`), and the loop
+test that ends a complete planner's run ``unreachable`` - or ``failed`` ("loop") when the lap passed a
+gap the disk fits through but did not drive (:mod:`bugnav.planners.vehicle.gaps`)."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
+
+import numpy as np
 
 from bugnav.planners.vehicle.gaps import GapWatch
 from bugnav.planners.vehicle.planner import Decision, Scan, VehiclePlanner, dist
@@ -13,7 +17,11 @@ from bugnav.robots.vehicle.kinematics import wrap_angle
 from bugnav.sensing.observation import SensorData
 from bugnav.types import FAILED, UNREACHABLE, Point
 
-__all__ = ["LoopCheck", "FollowingBug", "lap_end"]
+__all__ = ["LoopCheck", "WallTrack", "FollowingBug", "lap_end"]
+
+
+#: heading within this of the bearing to T: the robot heads toward T (10 degrees), rad
+ALIGNED = math.radians(10.0)
 
 
 class LoopCheck:
@@ -41,6 +49,95 @@ class LoopCheck:
                 and abs(wrap_angle(pose[2] - self.heading)) < math.pi / 2)
 
 
+class WallTrack:
+    """Follow *one* obstacle's boundary, and drive the gaps next to it that the disk passes with the margin.
+
+    The wall follower alone takes the nearest return on its side, whatever it belongs to: rounding
+    a corner 1 m from another obstacle it overshoots a little, the other obstacle becomes the nearest,
+    and it goes on round that one (the room's wall in ``mbug_env1``; a gap's far side in the gap
+    family) - a Bug then follows a boundary it never hit, and its lap proves nothing. The tracker
+    keeps to the followed obstacle, by the shared gap rule (:func:`~bugnav.planners.vehicle.gaps.closed_gap`):
+
+    1. the followed obstacle is the run of returns (runs joined below ``closed_gap``) holding the return
+       nearest to the point followed at the previous step (the nearest on the side at the start);
+       any other run that comes closer than ``closed_gap`` to it, near the robot, is part of it (a gap
+       the rule closes);
+    2. the follower takes the nearest return on its side among those runs only;
+    3. the set distance from the wall is r + c, or half the narrowest gap w between the followed
+       obstacle and another one, near the robot and not behind it, when w < 2 (r + c): the robot drives
+       down the middle of a gap of 2 (r + GAP_MARGIN) <= w < 2 (r + c), the disk ``w / 2 - r`` clear
+       of each side (at least the margin).
+
+    ``near``: how far from the robot another obstacle's returns count (r + c + 1 m, the gap watch's).
+    """
+
+    def __init__(self, planner: VehiclePlanner, near: float | None = None):
+        self.wf = planner.wf
+        self.gap = planner.gap
+        self.r = planner.r
+        self.near = self.wf.d_ref + 1.0 if near is None else float(near)
+        self.p: tuple[float, float] | None = None  # the point followed at the last step
+        self.d_set = self.wf.d_ref
+
+    def reset(self) -> None:
+        self.p = None
+
+    def followed(self, sc: Scan, side: int) -> np.ndarray:
+        """Mask of the returns of the followed obstacle (step 1); also keeps the returns of the other
+        obstacles near the robot for :meth:`command` (step 3)."""
+        labels = sc.runs(self.gap)[0]
+        hit = sc.hit
+        self.others = None
+        if self.p is None:
+            j = self.wf.nearest((sc.x, sc.y, sc.th), sc.px, sc.py, hit, side)
+        else:
+            d2 = np.where(hit, (sc.px - self.p[0]) ** 2 + (sc.py - self.p[1]) ** 2, np.inf)
+            j = int(np.argmin(d2)) if hit.any() else -1
+        if j < 0:
+            return hit
+        own = hit & (labels == labels[j])
+        r2 = (sc.px - sc.x) ** 2 + (sc.py - sc.y) ** 2
+        near = hit & ~own & (r2 <= self.near ** 2)
+        mine = own & (r2 <= (self.near + self.gap) ** 2)
+        if not near.any() or not mine.any():
+            return own
+        qx, qy = sc.px[near], sc.py[near]
+        fx, fy = sc.px[mine], sc.py[mine]
+        g = np.sqrt(np.min((qx[:, None] - fx[None, :]) ** 2 + (qy[:, None] - fy[None, :]) ** 2, axis=1))
+        ql = labels[near]
+        closed = ql[g < self.gap]
+        if closed.size:  # another obstacle closer than the gap rule allows: one obstacle with this one
+            own = own | (hit & np.isin(labels, np.unique(closed)))
+            keep = ~np.isin(ql, closed)
+            qx, qy = qx[keep], qy[keep]
+        ahead = (qx - sc.x) * math.cos(sc.th) + (qy - sc.y) * math.sin(sc.th) >= -self.r  # not behind
+        if ahead.any():
+            self.others = (qx[ahead], qy[ahead])
+        return own
+
+    def command(self, obs: SensorData, sc: Scan, side: int) -> tuple[float, float, int]:
+        """(v, w, index of the followed return): the wall follower on the followed obstacle, its set
+        distance half the gap across from the followed return when that gap is under 2 (r + c)."""
+        mask = self.followed(sc, side)
+        wf = self.wf
+        i = wf.nearest(obs.pose, sc.px, sc.py, mask, side)
+        if i < 0 and mask is not sc.hit:  # the followed obstacle is out of the follower's view
+            mask = sc.hit
+            i = wf.nearest(obs.pose, sc.px, sc.py, mask, side)
+            self.others = None
+        self.d_set = wf.d_ref
+        if i >= 0 and self.others is not None:
+            qx, qy = self.others
+            w = float(np.sqrt(np.min((qx - sc.px[i]) ** 2 + (qy - sc.py[i]) ** 2)))
+            if w < 2.0 * wf.d_ref:
+                self.d_set = max(0.5 * w, 0.5 * self.gap)
+                wf = dataclasses.replace(wf, clearance=self.d_set - self.r)
+        v, w_cmd, i = wf.command(obs.pose, sc.px, sc.py, mask, side)
+        if i >= 0:
+            self.p = (float(sc.px[i]), float(sc.py[i]))
+        return v, w_cmd, i
+
+
 def lap_end(planner: VehiclePlanner, x: Point, mode: str, why: str) -> Decision:
     """The end of a lap round the followed boundary: ``unreachable``, unless the lap passed a gap the
     disk fits through (``planner.fit_seen`` > 0, its width): then the verdict would be wrong, and the
@@ -55,9 +152,10 @@ def lap_end(planner: VehiclePlanner, x: Point, mode: str, why: str) -> Decision:
 
 def watch_gaps(planner: VehiclePlanner, sc: Scan) -> None:
     """Add this scan's gaps (within 1 m beyond the wall following distance) to the lap's
-    ``planner.gaps`` and set ``planner.fit_seen`` to the narrowest the disk fits through but wall
-    following does not drive (-1: none)."""
+    ``planner.gaps``, mark those the robot drove through, and set ``planner.fit_seen`` to the
+    narrowest the disk fits through that the lap has not driven (-1: none)."""
     planner.gaps.update(sc.px, sc.py, sc.hit, sc.ranges, sc.cyclic, sc.x, sc.y)
+    planner.gaps.moved((sc.x, sc.y))
     planner.fit_seen = planner.gaps.fit()
 
 
@@ -82,6 +180,7 @@ class FollowingBug(VehiclePlanner):
         self.line_start: Point | None = None
         self.H: Point | None = None
         self.prev: Point | None = None
+        self.aligning = False  # just left: turning toward T (see decide)
 
     def _hit(self, x: Point, obs: SensorData) -> None:
         self.H = x
@@ -90,9 +189,11 @@ class FollowingBug(VehiclePlanner):
         self.gaps = new_watch(self)  # the gaps seen this lap
         self.fit_seen = -1.0  # the narrowest the disk fits (-1: none)
         self.state = "boundary-following"
+        self.track = WallTrack(self)
+        self.i_wall = -1
 
     def _follow(self, obs: SensorData, sc: Scan, events: list) -> Decision:
-        v, w, _ = self.wf.command(obs.pose, sc.px, sc.py, sc.hit, self.side)
+        v, w, self.i_wall = self.track.command(obs, sc, self.side)
         return Decision(v, w, events=tuple(events), mode=self.state)
 
 
@@ -118,9 +219,18 @@ class FollowingBug(VehiclePlanner):
                 return self._follow(obs, sc, events)
             events.append(("leave", x, note))
             self.state = "motion-to-goal"
+            self.aligning = True
             self.line_start = self._line_start_after_leave(x)
         self.prev = x
-        if self._blocked_ahead(sc, obs, obs.velocity[0]):
+        # "an obstacle within clearance ahead" along the heading counts only once the robot heads toward
+        # T: just after a leave the heading still runs along the wall it followed (into it at a concave
+        # corner, or grazing it), while the leave rule found the way to T free - the robot turns toward T
+        # first (pure pursuit), and only the way to T can make a hit point meanwhile
+        err = abs(wrap_angle(obs.goal_bearing() - sc.th))
+        if self.aligning and err <= ALIGNED:
+            self.aligning = False
+        moving = 0.0 if self.aligning or err > math.pi / 4 else obs.velocity[0]
+        if self._blocked_ahead(sc, obs, moving):
             self._hit(x, obs)
             events.append(("hit", x, ""))
             return self._follow(obs, sc, events)

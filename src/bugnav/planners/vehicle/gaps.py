@@ -39,7 +39,7 @@ def closed_gap(radius: float, margin: float = GAP_MARGIN) -> float:
 @nb.njit(cache=True)
 def _gaps(px, py, hit, ranges, labels, x, y, hi, near, depth, cyclic):
     n = px.shape[0]
-    out = np.empty((2 * n, 3))
+    out = np.empty((2 * n, 7))
     m = 0
     for i in range(n):
         if not hit[i] or ranges[i] > near:
@@ -94,13 +94,18 @@ def _gaps(px, py, hit, ranges, labels, x, y, hi, near, depth, cyclic):
                 out[m, 0] = w
                 out[m, 1] = 0.5 * (px[i] + px[q])
                 out[m, 2] = 0.5 * (py[i] + py[q])
+                out[m, 3] = px[i]
+                out[m, 4] = py[i]
+                out[m, 5] = px[q]
+                out[m, 6] = py[q]
                 m += 1
     return out[:m]
 
 
 def gaps_seen(px, py, hit, ranges, cyclic: bool, x: float, y: float, radius: float, follow_width: float,
               near: float) -> np.ndarray:
-    """The gaps of the scan narrower than ``follow_width + GAP_NOISE``: rows (width, middle x, middle y).
+    """The gaps of the scan narrower than ``follow_width + GAP_NOISE``: rows (width, middle x, middle y,
+    then the two sides' returns: x_a, y_a, x_b, y_b).
 
     A gap is a run's end (runs joined below ``radius``) within ``near`` of the robot past which the
     robot sees (the next beam has no return or one at least ``radius`` farther); its width is the
@@ -116,27 +121,58 @@ def gaps_seen(px, py, hit, ranges, cyclic: bool, x: float, y: float, radius: flo
                  follow_width + GAP_NOISE, near, radius, cyclic)
 
 
+def _drives_through(a, b, c, d, radius: float) -> bool:
+    """Does the centre's move ab cross the gap's throat cd at least ``radius`` from both its sides (the
+    whole disk between them)?"""
+    ex, ey = b[0] - a[0], b[1] - a[1]
+    fx, fy = d[0] - c[0], d[1] - c[1]
+    den = ex * fy - ey * fx
+    if den == 0.0:
+        return False
+    # a + s e = c + t f
+    s = ((c[0] - a[0]) * fy - (c[1] - a[1]) * fx) / den
+    t = ((c[0] - a[0]) * ey - (c[1] - a[1]) * ex) / den
+    length = math.hypot(fx, fy)
+    return 0.0 <= s <= 1.0 and length > 0.0 and radius / length <= t <= 1.0 - radius / length
+
+
 class GapWatch:
     """The gaps seen over one lap, each with its smallest measured width (gaps are told apart by their
-    middles: within ``same`` m is the same gap)."""
+    middles: within ``same`` m is the same gap), and whether the robot drove through it (its centre
+    crossed the throat - the segment joining the two sides of the narrowest measure - at least r from
+    both sides: :meth:`moved`)."""
 
     def __init__(self, radius: float, follow_width: float, near: float, same: float = 0.4):
         self.radius, self.follow_width, self.near, self.same = radius, follow_width, near, same
-        self.gaps: list[list[float]] = []  # [width, x, y]
+        self.gaps: list[list[float]] = []  # [width, x, y, xa, ya, xb, yb, driven (0/1)]
+        self.last: tuple[float, float] | None = None  # the robot's centre at the last update
 
     def update(self, px, py, hit, ranges, cyclic: bool, x0: float, y0: float) -> None:
-        for w, x, y in gaps_seen(px, py, hit, ranges, cyclic, x0, y0, self.radius, self.follow_width, self.near):
+        for w, x, y, xa, ya, xb, yb in gaps_seen(px, py, hit, ranges, cyclic, x0, y0, self.radius,
+                                                 self.follow_width, self.near):
             for g in self.gaps:
                 if math.hypot(g[1] - x, g[2] - y) < self.same:
-                    g[0] = min(g[0], float(w))
+                    if w <= g[0]:  # the narrowest measure: its two sides are the gap's throat
+                        g[0] = float(w)
+                        g[3:7] = [float(xa), float(ya), float(xb), float(yb)]
                     break
             else:
-                self.gaps.append([float(w), float(x), float(y)])
+                self.gaps.append([float(w), float(x), float(y), float(xa), float(ya), float(xb), float(yb), 0.0])
+
+    def moved(self, p) -> None:
+        """The robot's centre is now at ``p``: mark the gaps it drove through since the last call."""
+        p0, self.last = self.last, (float(p[0]), float(p[1]))
+        if p0 is None:
+            return
+        for g in self.gaps:
+            if not g[7] and _drives_through(p0, self.last, (g[3], g[4]), (g[5], g[6]), self.radius):
+                g[7] = 1.0
 
     def fit(self) -> float:
         """The narrowest gap of the lap the disk fits (smallest width over the lap >= 2 radius: the
-        smallest of many noisy measures is below the gap rather than above it), or -1."""
-        ws = [g[0] for g in self.gaps if g[0] >= 2.0 * self.radius]
+        smallest of many noisy measures is below the gap rather than above it) that the robot did not
+        drive through, or -1."""
+        ws = [g[0] for g in self.gaps if g[0] >= 2.0 * self.radius and not g[7]]
         return min(ws) if ws else -1.0
 
 

@@ -8,7 +8,7 @@ import numpy as np
 
 from bugnav.planners.rules import heuristic
 from bugnav.planners.spec import VEHICLE, PlannerSpec
-from bugnav.planners.vehicle.following import LoopCheck, lap_end, new_watch, watch_gaps
+from bugnav.planners.vehicle.following import LoopCheck, WallTrack, lap_end, new_watch, watch_gaps
 from bugnav.planners.vehicle.planner import SENSORS, Decision, Scan, VehiclePlanner, bearing, dist
 from bugnav.robots.vehicle.controllers import wall_side
 from bugnav.sensing.endpoints import tangent_point
@@ -155,8 +155,9 @@ class TangentBugVehicle(VehiclePlanner):
         self.gaps = new_watch(self)  # the gaps seen this lap
         self.fit_seen = -1.0  # the narrowest the disk fits (-1: none)
         self.d_followed = math.inf
+        self.track = WallTrack(self)  # follow this one obstacle (see WallTrack)
         events.append(("hit", x, why))
-        v, w, i = self.wf.command(obs.pose, sc.px, sc.py, sc.hit, self.side)
+        v, w, i = self.track.command(obs, sc, self.side)
         if i >= 0:
             self.d_followed = self._followed_min(obs, sc, i)
         return Decision(v, w, events=tuple(events), mode=self.state)
@@ -165,7 +166,7 @@ class TangentBugVehicle(VehiclePlanner):
         watch_gaps(self, sc)
         if self.loop is not None and self.loop.update(obs.pose):
             return lap_end(self, x, self.state, "followed the obstacle back to where following began")
-        v, w, i = self.wf.command(obs.pose, sc.px, sc.py, sc.hit, self.side)
+        v, w, i = self.track.command(obs, sc, self.side)
         at_wall = i >= 0 and math.hypot(sc.px[i] - x[0], sc.py[i] - x[1]) <= self.wf.d_ref + 0.15
         if self.loop is None and at_wall:
             self.B = x
