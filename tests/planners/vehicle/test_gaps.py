@@ -118,3 +118,75 @@ def test_unreachable_when_the_gap_is_narrower_than_the_disk(planner):
             for seed in range(2):
                 r = run(sc, planner, seed=seed)
                 assert r.outcome == "unreachable", (planner, mirror, flip, seed, r.reason)
+
+
+@pytest.mark.parametrize("rot", [0.0, 0.7, 2.5, -1.9])
+def test_gap_watch_forgets_a_gap_the_robot_drove_through(rot):
+    """A gap counts against ``unreachable`` only if the lap did not drive it: the centre crossing its
+    throat at least r from both sides marks it driven; passing in front of its mouth, or crossing the
+    throat's line beside a side, does not (hand-built moves, rotated)."""
+    from bugnav.planners.vehicle.gaps import GapWatch
+
+    c, s = math.cos(rot), math.sin(rot)
+
+    def rt(x, y):
+        return (c * x - s * y, s * x + c * y)
+
+    for width in (0.55, 0.7):
+        px, py, hit, r = _scan(width, 0.6, rot=rot)
+        gw = GapWatch(R, 0.8, 1.4)
+        gw.update(px, py, hit, r, True, 0.0, 0.0)
+        assert gw.fit() == pytest.approx(width, abs=0.05)
+        mid = 0.1 + width / 2  # the gap spans y in [0.1, 0.1 + width] at x = 0.6
+        for a, b in [((0.3, -0.5), (0.3, 1.5)),  # along the mouth, in front of it
+                     ((0.4, 0.1 + width - 0.1), (0.8, 0.1 + width - 0.1))]:  # through the line, 0.1 from a side
+            gw.last = None
+            gw.moved(rt(*a))
+            gw.moved(rt(*b))
+            assert gw.fit() == pytest.approx(width, abs=0.05), (width, a, b)
+        gw.last = None
+        gw.moved(rt(0.4, mid))
+        gw.moved(rt(0.75, mid))  # square through the middle
+        assert gw.fit() == -1.0, width
+
+
+def slabs(rot: float, mirror: bool) -> bugnav.Scene:
+    """``vehicle-gap-s0-021`` rebuilt by hand: a 10 x 10 m room, two 0.15 m slabs in one line with a
+    0.97 m gap between their ends, the M-line through the gap 0.12 m from one end - the vehicle Bug2
+    hit that end, its wall follower took the other slab's end for the wall (rounding the corner 1 m
+    from it), went round the room and said ``unreachable``. Rotated about the room's centre by
+    ``rot`` (multiples of 90 degrees keep the room), mirrored x -> 10 - x."""
+    from bugnav.scenes.vehicle_families import draw
+
+    sc = draw("gap", np.random.default_rng([0, 21]), "vehicle-gap-s0-021")
+
+    def tf(p):
+        x, y = p
+        if mirror:
+            x = 10.0 - x
+        dx, dy = x - 5.0, y - 5.0
+        c, s = round(math.cos(rot)), round(math.sin(rot))
+        return (5.0 + c * dx - s * dy, 5.0 + s * dx + c * dy)
+
+    obstacles = []
+    for o in sc.obstacles:
+        shell = [tf(p) for p in o.shell]
+        holes = [[tf(p) for p in h] for h in o.holes]
+        obstacles.append(bugnav.Obstacle.of(shell, holes) if holes else bugnav.Obstacle.of(shell))
+    return bugnav.Scene(tf(sc.start), tf(sc.goal), obstacles, name=f"slabs-{rot:g}-{mirror}")
+
+
+@pytest.mark.parametrize("planner", PLANNERS)
+def test_bugs_reach_through_a_gap_next_to_the_m_line(planner):
+    """The wall follower keeps to the obstacle it hit (WallTrack): the Bugs reach T through the 0.97 m
+    gap (an independent check: the disk oracle says T is reachable), never ``unreachable``; a mirrored
+    copy runs with the mirrored local direction, so it is the same run, and as short."""
+    from bugnav.optimal.disk import disk_shortest_path
+
+    for rot, mirror in ((0.0, False), (math.pi / 2, True), (math.pi, False), (-math.pi / 2, True)):
+        sc = slabs(rot, mirror)
+        assert math.isfinite(disk_shortest_path(sc)[0])
+        for seed in (0, 21):
+            r = run(sc, planner, direction="right" if mirror else "left", seed=seed)
+            assert r.outcome == "reached", (planner, rot, mirror, seed, r.outcome, r.reason)
+            assert r.path_length < 15.0, (planner, rot, mirror, seed, r.path_length)  # not round the room

@@ -28,9 +28,12 @@ class LoopCheck:
     """Has the robot come back to the point ``p`` (a hit point H_i) along the boundary it follows?
 
     Yes when it is within ``tol`` of p, after having been more than 2 tol away, moving within 90
-    degrees of the heading it had when it first left p's neighbourhood (tol / 2). The heading test
-    keeps a pass along the opposite wall of a narrow corridor, which may come near p in the other
-    direction, from counting as a closed loop.
+    degrees of the heading it had when it first left p's neighbourhood (tol / 2), and - when the
+    followed wall point is given - following the wall within 2 tol of the one it followed at p. The
+    heading test keeps a pass along the opposite wall of a narrow corridor, which may come near p in
+    the other direction, from counting as a closed loop; the wall test keeps a pass by the other side
+    of a gap next to p (H_i at a gap's mouth: the lap comes back round the gap's other corner, on its
+    way into the gap) from counting: H_i is a point of the boundary, and that is another part of it.
     """
 
     def __init__(self, p: Point, tol: float):
@@ -38,14 +41,19 @@ class LoopCheck:
         self.tol = tol
         self.away = False
         self.heading: float | None = None
+        self.wall: Point | None = None
 
-    def update(self, pose) -> bool:
+    def update(self, pose, wall: Point | None = None) -> bool:
         d = math.hypot(pose[0] - self.p[0], pose[1] - self.p[1])
+        if self.wall is None and wall is not None and not self.away:
+            self.wall = wall
         if self.heading is None and d > 0.5 * self.tol:
             self.heading = pose[2]
         if d > 2.0 * self.tol:
             self.away = True
-        return (self.away and d < self.tol and self.heading is not None
+        same_wall = (wall is None or self.wall is None
+                     or math.hypot(wall[0] - self.wall[0], wall[1] - self.wall[1]) <= 2.0 * self.tol)
+        return (self.away and d < self.tol and self.heading is not None and same_wall
                 and abs(wrap_angle(pose[2] - self.heading)) < math.pi / 2)
 
 
@@ -63,10 +71,12 @@ class WallTrack:
        any other run that comes closer than ``closed_gap`` to it, near the robot, is part of it (a gap
        the rule closes);
     2. the follower takes the nearest return on its side among those runs only;
-    3. the set distance from the wall is r + c, or half the narrowest gap w between the followed
-       obstacle and another one, near the robot and not behind it, when w < 2 (r + c): the robot drives
-       down the middle of a gap of 2 (r + GAP_MARGIN) <= w < 2 (r + c), the disk ``w / 2 - r`` clear
-       of each side (at least the margin).
+    3. a gap narrower than the follower's width: w, the distance from the followed return p to the
+       nearest return q of another obstacle near the robot and not behind it, with
+       ``closed_gap`` <= w < 2 (r + c). Until the robot is past the throat pq it drives square through
+       its middle (pure pursuit on the throat's normal through (p + q) / 2, oriented away from the
+       robot's side and kept while the throat's middle stays within 0.3 m); beyond it, the set distance
+       from the wall is w / 2. The disk is then ``w / 2 - r`` >= GAP_MARGIN clear of each side.
 
     ``near``: how far from the robot another obstacle's returns count (r + c + 1 m, the gap watch's).
     """
@@ -78,6 +88,8 @@ class WallTrack:
         self.near = self.wf.d_ref + 1.0 if near is None else float(near)
         self.p: tuple[float, float] | None = None  # the point followed at the last step
         self.d_set = self.wf.d_ref
+        self.through: tuple[float, float, float, float] | None = None  # the gap being driven: middle, normal
+        self.same = 0.3  # throats whose middles are this close are the same gap, m
 
     def reset(self) -> None:
         self.p = None
@@ -128,9 +140,29 @@ class WallTrack:
         self.d_set = wf.d_ref
         if i >= 0 and self.others is not None:
             qx, qy = self.others
-            w = float(np.sqrt(np.min((qx - sc.px[i]) ** 2 + (qy - sc.py[i]) ** 2)))
+            dq = (qx - sc.px[i]) ** 2 + (qy - sc.py[i]) ** 2
+            k = int(np.argmin(dq))
+            w = float(np.sqrt(dq[k]))
             if w < 2.0 * wf.d_ref:
                 self.d_set = max(0.5 * w, 0.5 * self.gap)
+                # a gap narrower than the follower's width: drive square through the middle of its
+                # throat (the segment from the followed return to the nearest of the other obstacle),
+                # on the throat's normal, away from the side the robot is on
+                px_, py_, qx_, qy_ = float(sc.px[i]), float(sc.py[i]), float(qx[k]), float(qy[k])
+                mx, my = 0.5 * (px_ + qx_), 0.5 * (py_ + qy_)
+                nx, ny = -(qy_ - py_) / w, (qx_ - px_) / w
+                if self.through is not None and math.hypot(mx - self.through[0], my - self.through[1]) < self.same:
+                    sx, sy = self.through[2], self.through[3]
+                    if nx * sx + ny * sy < 0.0:
+                        nx, ny = -nx, -ny
+                elif (mx - sc.x) * nx + (my - sc.y) * ny < 0.0:
+                    nx, ny = -nx, -ny
+                self.through = (mx, my, nx, ny)
+                if (sc.x - mx) * nx + (sc.y - my) * ny < 0.0:  # not past the throat yet
+                    L = wf.pursuit.lookahead
+                    v, w_cmd = wf.pursuit.follow_segment(obs.pose, (mx - L * nx, my - L * ny), (mx + L * nx, my + L * ny))
+                    self.p = (px_, py_)
+                    return v, w_cmd, i
                 wf = dataclasses.replace(wf, clearance=self.d_set - self.r)
         v, w_cmd, i = wf.command(obs.pose, sc.px, sc.py, mask, side)
         if i >= 0:
@@ -211,7 +243,7 @@ class FollowingBug(VehiclePlanner):
         events: list[tuple[str, Point, str]] = []
         if self.state == "boundary-following":
             watch_gaps(self, sc)
-            if self.loop.update(obs.pose):
+            if self.loop.update(obs.pose, self.track.p):
                 return lap_end(self, x, self.state, "back at H_i without a leave point")
             note = self._leave_rule(obs, sc, x)
             if note is None:
