@@ -73,7 +73,9 @@ class WallTrack:
     2. the follower takes the nearest return on its side among those runs only;
     3. a gap narrower than the follower's width: w, the distance from the followed return p to the
        nearest return q of another obstacle near the robot and not behind it, with
-       ``closed_gap`` <= w < 2 (r + c). Until the robot is past the throat pq it drives square through
+       ``closed_gap`` <= w < 2 (r + c). If it is an opening (the disk, moved from the robot along the
+       throat's normal, is free to 2 (r + c) beyond the throat - not a pocket such as a comb's slot),
+       until the robot is past the throat pq it drives square through
        its middle (pure pursuit on the throat's normal through (p + q) / 2, oriented away from the
        robot's side and kept while the throat's middle stays within 0.3 m); beyond it, the set distance
        from the wall is w / 2. The disk is then ``w / 2 - r`` >= GAP_MARGIN clear of each side.
@@ -158,7 +160,10 @@ class WallTrack:
                 elif (mx - sc.x) * nx + (my - sc.y) * ny < 0.0:
                     nx, ny = -nx, -ny
                 self.through = (mx, my, nx, ny)
-                if (sc.x - mx) * nx + (sc.y - my) * ny < 0.0:  # not past the throat yet
+                ahead_of = (mx - sc.x) * nx + (my - sc.y) * ny  # how far the throat is, along its normal
+                # an opening, not a pocket (a comb's slot): the disk can go on 2 (r + c) beyond the throat
+                f, j = sc.free(math.atan2(ny, nx), self.r, ahead_of + 2.0 * wf.d_ref)
+                if ahead_of > 0.0 and j < 0:  # not past the throat yet
                     L = wf.pursuit.lookahead
                     v, w_cmd = wf.pursuit.follow_segment(obs.pose, (mx - L * nx, my - L * ny), (mx + L * nx, my + L * ny))
                     self.p = (px_, py_)
