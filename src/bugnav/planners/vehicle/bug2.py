@@ -17,8 +17,10 @@ class Bug2Vehicle(FollowingBug):
     ahead. Boundary following in the local direction. Leave at Q where the robot crosses the M-line
     with d(Q, T) < d(H_i, T) - leave_tol and the way to T is free of the followed obstacle (the disk
     can move ``free_ahead`` toward T before coming near the run of returns it follows, or reach T) -
-    the vehicle's form of "the line (Q, T) does not cross the current obstacle at Q". Unreachable: back
-    at H_i without leaving (see :class:`LoopCheck`).
+    the vehicle's form of "the line (Q, T) does not cross the current obstacle at Q" - or where T is
+    within ``free_ahead`` and the way to it is free for the disk (radius r): T lies beside the boundary,
+    passed at up to c off it by the follower (Bug2's "T reached"). Unreachable: back at H_i without
+    leaving (see :class:`LoopCheck`).
     """
 
     name = "bug2-vehicle"
@@ -35,6 +37,13 @@ class Bug2Vehicle(FollowingBug):
 
     def _leave_rule(self, obs: SensorData, sc: Scan, x: Point) -> str | None:
         S, T, p = self.S, obs.goal, self.prev
+        dT = obs.goal_distance()
+        # step (a), "T is reached": following at r + c, the centre passes a T that lies near the wall
+        # up to c off it, and the M-line ends at T: T within free_ahead with the way to it free
+        if dT <= self.free_ahead and dT < self.dH - self.leave_tol:
+            f, i = sc.free(obs.goal_bearing(), self.r, dT)
+            if i < 0:
+                return f"T within {dT:.3f} m, way to T free"
         ux, uy = T[0] - S[0], T[1] - S[1]
         s0 = ux * (p[1] - S[1]) - uy * (p[0] - S[0])
         s1 = ux * (x[1] - S[1]) - uy * (x[0] - S[0])
@@ -49,7 +58,6 @@ class Bug2Vehicle(FollowingBug):
         if dist(Q, T) >= self.dH - self.leave_tol:
             return None
         # the way to T is free of the followed obstacle (another obstacle ahead makes the next H_i)
-        dT = obs.goal_distance()
         mask = self.track.followed(sc, self.side)  # the followed obstacle's returns
         f, i = free_distance(sc.px, sc.py, mask, sc.x, sc.y, obs.goal_bearing(), self.hw, dT, sc.spread)
         if i >= 0 and f < min(self.free_ahead, dT):
