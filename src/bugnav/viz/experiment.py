@@ -1,5 +1,6 @@
 """Figures of the M-Bug experiment (:mod:`bugnav.bench.experiments.mbug`): one panel per planner per
-environment (small multiples, the run pictures' conventions of :mod:`bugnav.viz.plot`), and bar charts of distance and time per planner per environment (like the paper's Figs. 20 and 21).
+environment (small multiples, the run pictures' conventions of :mod:`bugnav.viz.plot`), and bar charts
+of distance and time per planner per environment (like the paper's Figs. 20 and 21).
 
 Drawn from the plain data of an :class:`~bugnav.bench.experiments.mbug.Experiment` on the Agg canvas (no
 pyplot). The first run of each cell (the first seed) is the one drawn.

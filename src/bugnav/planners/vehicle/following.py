@@ -165,7 +165,8 @@ class WallTrack:
                 f, j = sc.free(math.atan2(ny, nx), self.r, ahead_of + 2.0 * wf.d_ref)
                 if ahead_of > 0.0 and j < 0:  # not past the throat yet
                     L = wf.pursuit.lookahead
-                    v, w_cmd = wf.pursuit.follow_segment(obs.pose, (mx - L * nx, my - L * ny), (mx + L * nx, my + L * ny))
+                    a, b = (mx - L * nx, my - L * ny), (mx + L * nx, my + L * ny)
+                    v, w_cmd = wf.pursuit.follow_segment(obs.pose, a, b)
                     self.p = (px_, py_)
                     return v, w_cmd, i
                 wf = dataclasses.replace(wf, clearance=self.d_set - self.r)
