@@ -359,8 +359,68 @@ def _check_all_complete(scene):
     assert library_bound(scene_metrics(scene)) == pytest.approx(bound, rel=1e-12)  # two independent counts
     for planner, direction, R in COMPLETE_CASES:
         r = check_complete(scene, planner, direction, R, truth)
-        if planner == "tangentbug":
+        if planner == "tangentbug" and R > 0:
             assert r.path_length <= bound * (1 + 1e-9), (direction, R, r.path_length, bound)
+        if planner == "tangentbug" and R == 0:  # tactile: Alg2, with Alg2's bound (tactile_tangentbug_bound)
+            assert r.bound == pytest.approx(tactile_tangentbug_bound(scene, r), rel=1e-12)
+            assert r.path_length <= r.bound * (1 + 1e-9), (direction, R, r.path_length, r.bound)
+
+
+def tactile_tangentbug_bound(scene: Scene, r) -> float:
+    """Alg2's D + Σh_i·p_i, counted here: h_i the run's hit points nearest obstacle i (shapely)."""
+    polys = scene_polygons(scene)
+    hits = [0] * len(polys)
+    for h in r.hit_points:
+        hits[min(range(len(polys)), key=lambda i: polys[i].distance(ShPoint(h)))] += 1
+    return scene.D + sum(k * p.length for k, p in zip(hits, polys, strict=True))
+
+
+# A room whose door is a slit 1e-6 wide, S inside, T outside (tests/adversarial.py, kind "gap"): the
+# ray toward T from the slit's inner corner meets the slit's far face 0.0085 in. Tactile TangentBug
+# without Alg2's rule (c) walked round the room and left 2e-5 further in, thousands of times, and
+# ended at the safety cap (length 694 against its bound 503).
+SLIT_ROOM = Scene((8.49977278692326, 0.700448703967385), (0.0, 0.0), [[
+    (5.865586472130326, -8.09020765463706), (5.865586472130326, 0.32839864922906165),
+    (6.311171933492181, 0.32839864922906165), (6.311171933492181, -7.644622193275206),
+    (10.49977278692326, -7.644622193275206), (10.49977278692326, 7.644622193275206),
+    (6.311171933492181, 7.644622193275206), (6.311171933492181, 0.3283996492290617),
+    (5.865586472130326, 0.3283996492290617), (5.865586472130326, 8.09020765463706),
+    (10.945358248285116, 8.09020765463706), (10.945358248285116, -8.09020765463706)]], name="slit_room")
+
+
+@pytest.mark.parametrize("direction", ["auto", "left", "right"])
+@pytest.mark.parametrize("R", [0.0, 1e-12])
+def test_tactile_tangentbug_through_a_slit_door(direction, R):
+    """R = 0 (and R below the length tolerance) is Alg2: rule (c) turns the robot back at L_1."""
+    from bugnav.world.validate import validate_scene
+
+    validate_scene(SLIT_ROOM)
+    for sc in (SLIT_ROOM, mirrored(SLIT_ROOM), shifted_scaled(SLIT_ROOM, 1e3, (1e6, -1e6))):
+        r = bugnav.run(sc, "tangentbug", direction, max_range=R)
+        a = bugnav.run(sc, "alg2", "right" if direction == "right" else "left")
+        assert r.outcome == "reached", r.reason
+        assert r.path == a.path and r.bound == a.bound  # the same run as Alg2's
+        assert r.path_length <= r.bound
+        assert not path_enters_obstacle(sc, r.path, 1e-7 * sc.D)
+    assert bugnav.run(SLIT_ROOM, "tangentbug", direction, max_range=2.0).bound > 500  # R > 0: TangentBug's
+
+
+def mirrored(sc: Scene) -> Scene:
+    from bugnav.world.scene import Obstacle
+
+    return Scene((-sc.start[0], sc.start[1]), (-sc.goal[0], sc.goal[1]),
+                 [Obstacle.of([(-x, y) for x, y in o.shell], [[(-x, y) for x, y in h] for h in o.holes])
+                  for o in sc.obstacles], name=sc.name + "-mirror")
+
+
+def shifted_scaled(sc: Scene, k: float, off) -> Scene:
+    from bugnav.world.scene import Obstacle
+
+    def f(p):
+        return (p[0] * k + off[0], p[1] * k + off[1])
+
+    return Scene(f(sc.start), f(sc.goal), [Obstacle.of([f(p) for p in o.shell], [[f(p) for p in h] for h in o.holes])
+                                           for o in sc.obstacles], name=sc.name + "-far")
 
 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])

@@ -52,9 +52,11 @@ def hits_per_obstacle(scene: Scene | PreparedScene, events) -> tuple[int, ...]:
     return tuple(counts)
 
 
-def _bound(spec: PlannerSpec, scene: Scene | PreparedScene, metrics: SceneMetrics, events) -> float | None:
-    if spec.run_bound is not None:
-        return spec.run_bound(metrics, hits_per_obstacle(scene, events))
+def _bound(spec: PlannerSpec, scene: Scene | PreparedScene, metrics: SceneMetrics, events,
+           plan: Any = None) -> float | None:
+    run_bound = getattr(plan, "run_bound", None) or spec.run_bound  # a planner's own, for its parameters
+    if run_bound is not None:
+        return run_bound(metrics, hits_per_obstacle(scene, events))
     return spec.bound(metrics) if spec.bound else None
 
 
@@ -90,7 +92,7 @@ def simulate_point(scene: Scene | PreparedScene, spec: PlannerSpec, plan: Any, p
         hit_points=[e.point for e in trace.events if e.kind == "hit"],
         leave_points=[e.point for e in trace.events if e.kind == "leave"],
         D=metrics.D,
-        bound=_bound(spec, prep, metrics, trace.events),
+        bound=_bound(spec, prep, metrics, trace.events, plan),
         universal_lower_bound=bounds.universal_lower_bound(metrics),
         wall_time=wall,
         direction=params.get("direction"),

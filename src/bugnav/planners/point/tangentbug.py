@@ -32,9 +32,16 @@ Boundary following
     starts closer to T than the previous one ended: the algorithm cannot cycle). If the robot
     returns to M, a closed curve, T is not reachable.
 
-With R = 0 the reading is empty and TangentBug is tactile: move toward T until contact, follow the
-boundary, leave at the first point closer to T than ``d_followed`` from which the way toward T is
-free (the tactile limit of the rule above), report unreachable on return to M.
+With R = 0 the reading is empty and TangentBug is tactile: it is Alg2 (Sankaranarayanan & Vidyasagar
+1990, ``alg2.py``) in the local direction (``auto``: left): move toward T until contact, follow the
+boundary, leave at the first point closer to T than every point visited before from which the way
+toward T is free (the tactile limit of the rule above), and - Alg2's rules (c) and (d) - switch
+direction where a hit or leave point defined before is met, report unreachable on return to H_i.
+Without rules (c) and (d) (bugnav before this) the tactile limit is not complete in bounded length:
+in a room whose door is a slit 1e-6 wide, the ray toward T from the slit's corner meets the slit's
+far face 0.0085 in, the walk round the room comes back to the slit and leaves 2e-5 further in, and so
+on, thousands of loops (``tests/planners/test_point.py``). Its bound is then Alg2's, D + Σh_i·p_i with
+h_i the hit points on obstacle i (``run_bound``): TangentBug's own is proved for R > 0 only.
 
 Exactness: legs are straight and exact. With finite R the endpoints on the range circle move as the
 robot moves; the robot moves straight to the endpoint chosen at the decision point and decides again
@@ -54,7 +61,8 @@ import math
 
 from bugnav.geometry.segments import closest_to, locate
 from bugnav.planners import bounds
-from bugnav.planners.point.watchers import LEAVE, LEAVE_OFFSET, RETURNED, Alg2Explore, Registers
+from bugnav.planners.point.alg2 import Alg2
+from bugnav.planners.point.watchers import LEAVE, RETURNED
 from bugnav.planners.rules import (
     best_node,
     choose_side,
@@ -134,6 +142,7 @@ class TangentBug:
         self.max_range = R
         self.robot_kwargs = {"max_range": R}
         self._prefer = "left" if direction == AUTO else direction  # ties between equal nodes
+        self._tactile = False  # set by run(): R within the scene's length tolerance
 
     # ------------------------------------------------------------------ nodes, directions, motions
     def _nodes(self, robot: RangingPointAutomaton, T: Point, level: float, tl: float
@@ -221,7 +230,8 @@ class TangentBug:
     def run(self, robot: RangingPointAutomaton) -> tuple[str, str]:
         T = robot.goal
         tl = robot.tolerance.length
-        if robot.max_range <= tl:
+        self._tactile = robot.max_range <= tl
+        if self._tactile:
             return self._run_tactile(robot, T, tl)
         level = math.inf
         side: str | None = None
@@ -257,18 +267,15 @@ class TangentBug:
                 return REACHED, ""
 
     def _run_tactile(self, robot: RangingPointAutomaton, T: Point, tl: float) -> tuple[str, str]:
-        way = "left" if self.direction == AUTO else self.direction
-        while True:
-            if robot.move_toward(T) is None:
-                return REACHED, ""
-            M = robot.position
-            robot.mark("hit")
-            watch = Alg2Explore(T, M, tl, [], Registers(dist(M, T)), robot.tolerance.scaled(LEAVE_OFFSET))
-            robot.follow(way, watch)
-            if watch.event == RETURNED:
-                robot.mark("unreachable", "returned to M")
-                return UNREACHABLE, "returned to the boundary-following start without a leave point"
-            robot.mark("leave")
+        """R = 0: Alg2 in the local direction (``auto``: left) - its leaving rule, and its rules (c)
+        and (d) over the hit and leave points met before (see the module docstring)."""
+        return Alg2("left" if self.direction == AUTO else self.direction).run(robot)
+
+    @property
+    def run_bound(self):
+        """The bound the Result carries instead of the spec's: Alg2's D + Σh_i·p_i after a tactile run
+        (R within the scene's length tolerance), else None (the spec's TangentBug bound)."""
+        return bounds.alg2_bound if getattr(self, "_tactile", False) else None
 
 
 SPEC = PlannerSpec(
@@ -278,7 +285,7 @@ SPEC = PlannerSpec(
     sensors="position, range sensor of range R (tangent endpoints, free range toward T)",
     complete=True,
     bound_text="D + Σp_i + Σm_i·p_i, obstacles meeting the disc of radius D about T; "
-               "m_i = local minima of d(·,T) along obstacle i",
+               "m_i = local minima of d(·,T) along obstacle i (R = 0: Alg2's D + Σh_i·p_i)",
     bound=bounds.tangentbug_bound,
     description="Move along the local tangent graph; boundary-follow from local minima until "
                 "d_reach < d_followed.",
