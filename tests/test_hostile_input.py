@@ -530,3 +530,117 @@ def test_fast_yaml_gives_up_to_the_yaml_loader_on_anything_else(monkeypatch, cha
     others = (good.replace("- [[4.0", "- [[4.0  # c\n", 1), good + "---\n", good.replace("obstacles:", "obstacles: &a"))
     for other in others:
         assert scene_file._fast_yaml(other) is None
+
+
+# ----------------------------------------------------------------------------- the adversarial review
+# Each case below failed before its fix: a traceback, a hang, or a file silently read as something else.
+
+
+def test_an_alias_cycle_is_one_line_not_a_recursion_error():
+    for text in ("start: [0, 0]\ngoal: [1, 0]\nmeta: &m {self: *m}\n",  # RecursionError in plain()
+                 "start: &s [0, *s]\ngoal: [1, 0]\n",
+                 "start: [0, 0]\ngoal: [9, 0]\nobstacles: &o [[[4, -1], [6, -1], [6, 1]], *o]\n"):
+        with pytest.raises(SceneError) as e:
+            parse_scene_text(text, "c.yaml")
+        assert one_line(e.value) == ("c.yaml: not valid YAML: an alias refers to the mapping or list that "
+                                     "contains it (a cycle)")
+
+
+def _alias_bomb(levels: int, width: int = 10, where: str = "meta") -> str:
+    names = [f"l{i}" for i in range(levels)]
+    rows = [f"  {names[0]}: &{names[0]} [{', '.join(['x'] * width)}]"]
+    rows += [f"  {n}: &{n} [{', '.join(['*' + p] * width)}]" for p, n in zip(names, names[1:], strict=False)]
+    return f"start: [0, 0]\ngoal: [1, 0]\n{where}:\n" + "\n".join(rows) + "\n"
+
+
+def test_an_alias_bomb_is_refused_at_once():
+    """10 levels of 10 aliases: 1e10 values in 11 lines (it ran for minutes, growing, before)."""
+    with pytest.raises(SceneError) as e:
+        returns_within(lambda: parse_scene_text(_alias_bomb(10), "b.yaml"), 10.0)
+    assert "b.yaml: not valid YAML: its aliases expand 131 values to 12,345,679,018" in one_line(e.value)
+    assert parse_scene_text(_alias_bomb(3), "ok.yaml").meta["l2"][0][0][0] == "x"  # 1,111 values: fine
+    # an obstacle written once and reused by alias is fine too
+    sc = parse_scene_text(f"start: [0, 0]\ngoal: [20, 0]\nobstacles: [&a {SQUARE}]\nmeta: {{again: *a}}\n", "a.yaml")
+    assert len(sc.obstacles) == 1
+
+
+@pytest.mark.parametrize("tag, text", [("!!set", "!!set {0, 1}"), ("!!omap", "!!omap [{a: 0}, {b: 1}]"),
+                                       ("!!pairs", "!!pairs [{a: 0}, {b: 1}]")])
+def test_yaml_set_omap_and_pairs_are_not_scene_data(tag, text):
+    """`start: !!set {0, 1}` was read as the point (0, 1); JSON has no such types."""
+    for where in (f"start: {text}\ngoal: [1, 0]\n", f"start: [0, 0]\ngoal: [1, 0]\nmeta: {{x: {text}}}\n"):
+        with pytest.raises(SceneError) as e:
+            parse_scene_text(where, "t.yaml")
+        assert "t.yaml: not valid YAML: line " in one_line(e.value)
+        assert f"tag '{tag}' is not allowed" in str(e.value)
+
+
+@pytest.mark.parametrize("word, value", [("yes", "true"), ("No", "false"), ("on", "true"), ("OFF", "false")])
+def test_yaml_11_booleans_are_refused_where_a_boolean_belongs(tmp_path, word, value):
+    """`reachable: yes` was read as true (YAML 1.1); in YAML 1.2 (JSON's reading) it is a string."""
+    why = f"{word!r} is a YAML 1.1 boolean ({value} in YAML 1.1, a string in YAML 1.2)"
+    with pytest.raises(SceneError) as e:
+        parse_scene_text(f"start: [0, 0]\ngoal: [1, 0]\nmeta: {{reachable: {word}}}\n", "r.yaml")
+    assert one_line(e.value) == f"r.yaml: meta.reachable must be true or false: {why}"
+    sc = parse_scene_text(f"name: {word}\nstart: [0, 0]\ngoal: [1, 0]\nmeta: {{flag: {word}, r: true}}\n", "n.yaml")
+    assert sc.name == word and sc.meta == {"flag": word, "r": True}  # a string where strings are allowed
+    (tmp_path / "m.map").write_text("type octile\nheight 2\nwidth 2\nmap\n..\n..\n")
+    (tmp_path / "s.yaml").write_text(f"map: m.map\nframe: {word}\nstart: [0.5, 0.5]\ngoal: [1.5, 1.5]\n")
+    with pytest.raises(SceneError) as e:
+        load_scene(tmp_path / "s.yaml")
+    assert one_line(e.value) == f"{tmp_path / 's.yaml'}: frame: expected true or false: {why}"
+    Image.fromarray(np.full((4, 4), 254, np.uint8)).save(tmp_path / "f.png")
+    y = map_yaml(tmp_path, "f.png")
+    y.write_text(y.read_text().replace("negate: 0", f"negate: {word}"))
+    with pytest.raises(SceneError, match=rf"'negate' must be 0, 1, true or false, got '{word}'"):
+        rosmap.load_ros_map(y)
+
+
+def test_control_characters_in_a_name_or_description_are_refused():
+    """A name is printed in every summary and table: an escape sequence there drove the terminal."""
+    with pytest.raises(SceneError) as e:
+        parse_scene_text('name: "a\\x1b[31mred"\nstart: [0, 0]\ngoal: [1, 0]\n', "e.yaml")
+    assert one_line(e.value).startswith("e.yaml: name: control character U+001B at position 1")
+    with pytest.raises(SceneError, match=r"name: control character U\+000A at position 1"):
+        parse_scene_text('name: "a\\nb"\nstart: [0, 0]\ngoal: [1, 0]\n', "e.yaml")
+    with pytest.raises(SceneError, match=r"meta.description: control character U\+009B at position 1"):
+        parse_scene_text('start: [0, 0]\ngoal: [1, 0]\nmeta: {description: "a\\x9bb"}\n', "e.yaml")
+    sc = parse_scene_text('name: "Zoë – 1"\nstart: [0, 0]\ngoal: [1, 0]\nmeta: {description: "two\\nlines\\t"}\n',
+                          "e.yaml")
+    assert sc.name == "Zoë – 1"
+
+
+@pytest.mark.parametrize("field, value, message", [
+    ("origin", "[1e300, 0, 0]", "reaches coordinate 1e+300, outside the supported range |x|, |y| <= 1e+50"),
+    ("resolution", "1e300", "reaches coordinate 5.66e+300, outside the supported range"),
+    ("resolution", "1e-300", "'resolution' 1e-300 is too fine for a map of extent 5.66e-300 m"),
+    ("origin", "[1e13, 0, 0]", "'origin' [1e+13, 0] is too far from the origin for a map of extent 0.283 m"),
+])
+def test_ros_maps_outside_the_supported_range_are_one_line(tmp_path, field, value, message):
+    """These were a GEOSException (inf coordinates) or an AssertionError from the grid tracer."""
+    Image.fromarray(np.full((4, 4), 254, np.uint8)).save(tmp_path / "f.png")
+    text = map_yaml(tmp_path, "f.png").read_text()
+    text = "\n".join(f"{field}: {value}" if ln.startswith(f"{field}:") else ln for ln in text.splitlines())
+    (tmp_path / "m.yaml").write_text(text + "\n")
+    with pytest.raises(SceneError) as e:
+        rosmap.load_ros_map(tmp_path / "m.yaml")
+    assert one_line(e.value).startswith(f"{tmp_path / 'm.yaml'}: ") and message in str(e.value)
+    r = run_cli("import", "ros", str(tmp_path / "m.yaml"), "--start", "0.01", "0.01", "--goal", "0.1", "0.1",
+                "-o", str(tmp_path / "o.yaml"))
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and r.stderr.startswith("error: ") and message in r.stderr
+    assert "Traceback" not in r.stderr and not (tmp_path / "o.yaml").exists()
+
+
+def test_map_references_name_the_scene_file_and_the_item(tmp_path):
+    """`map: .` or `map: /dev/null` named only the map path; a missing image named only the image."""
+    for target, why in ((".", f"{tmp_path}/.: is a directory"),
+                        (os.devnull, f"{os.devnull}: is a character device"),
+                        ("s.yaml", f"{tmp_path / 's.yaml'} is this file itself")):
+        (tmp_path / "s.yaml").write_text(f"map: {target}\nstart: [0, 0]\ngoal: [1, 0]\n")
+        with pytest.raises(SceneError) as e:
+            load_scene(tmp_path / "s.yaml")
+        assert one_line(e.value).startswith(f"{tmp_path / 's.yaml'}: map: {why}"), str(e.value)
+    map_yaml(tmp_path, "gone.png")
+    with pytest.raises(SceneError) as e:
+        rosmap.load_ros_map(tmp_path / "m.yaml")
+    assert one_line(e.value) == f"{tmp_path / 'm.yaml'}: image: {tmp_path / 'gone.png'}: no such file"

@@ -416,12 +416,39 @@ def load_ros_map(path: str | os.PathLike, *, max_pixels: int = MAX_PIXELS, downs
     """
     p = os.fspath(path)
     prm = read_map_yaml(p)
-    occ = decode_image(prm["image"], mode=prm["mode"], negate=prm["negate"],
-                       occupied_thresh=prm["occupied_thresh"], free_thresh=prm["free_thresh"],
-                       max_pixels=max_pixels, downsample=downsample)
+    try:
+        occ = decode_image(prm["image"], mode=prm["mode"], negate=prm["negate"],
+                           occupied_thresh=prm["occupied_thresh"], free_thresh=prm["free_thresh"],
+                           max_pixels=max_pixels, downsample=downsample)
+    except SceneError as exc:
+        raise SceneError(f"{p}: image: {exc}") from None
     if downsample > 1:
         prm["resolution"] = prm["resolution"] * downsample
+    _check_extent(p, occ.shape, prm["resolution"], prm["origin"])
     return RosMap(source=p, occupancy=occ, downsample=downsample, **prm)
+
+
+def _check_extent(p: str, shape: tuple[int, ...], res: float, origin: tuple[float, float, float]) -> None:
+    """The map's coordinates must lie in the supported range of a scene (``docs/file-formats.md``):
+    |x|, |y| <= MAX_COORDINATE and <= MAX_OFFSET_RATIO x its extent, and a cell must be at least
+    100 length tolerances wide, or the cells' corners could not be told apart."""
+    from bugnav.geometry.tolerance import MAX_COORDINATE, MAX_OFFSET_RATIO, Tolerance
+
+    h, w = shape[:2]
+    diag = math.hypot(w, h) * res
+    far = max(abs(origin[0]), abs(origin[1])) + diag
+    if not (math.isfinite(diag) and math.isfinite(far)) or far > MAX_COORDINATE:
+        raise SceneError(f"{p}: the map ({w} x {h} pixels of {res:g} m from origin [{origin[0]:g}, {origin[1]:g}]) "
+                         f"reaches "
+                         f"coordinate {far:.3g}, outside the supported range |x|, |y| <= {MAX_COORDINATE:g}")
+    if far > MAX_OFFSET_RATIO * max(1.0, diag):
+        raise SceneError(f"{p}: 'origin' [{origin[0]:g}, {origin[1]:g}] is too far from the origin for a map of extent "
+                         f"{diag:.3g} m: |x|, |y| <= {MAX_OFFSET_RATIO:.2g} x extent")
+    tol = Tolerance.from_extent(max(1.0, diag), far).length
+    if res < 100 * tol:
+        raise SceneError(f"{p}: 'resolution' {res:g} is too fine for a map of extent {diag:.3g} m from "
+                         f"origin [{origin[0]:g}, {origin[1]:g}]: a cell must be at least {100 * tol:.3g} m "
+                         f"(100 x the length tolerance)")
 
 
 def _point(v: Any, what: str, where: str) -> tuple[float, float]:
@@ -511,8 +538,20 @@ def load_ros_scene(path: str | os.PathLike, *, max_pixels: int = MAX_PIXELS) -> 
     """Read a map scene file (``map``, ``start``, ``goal``, optional ``name``, ``unknown``, ``frame``,
     ``downsample``) and build its Scene; errors name the file."""
     d = read_ros_scene_file(path)
-    return ros_scene(d["map"], d["start"], d["goal"], name=d["name"], unknown=d["unknown"], frame=d["frame"],
-                     source=os.fspath(path), max_pixels=max_pixels, downsample=d["downsample"])
+    p = os.fspath(path)
+    try:
+        same = os.path.samefile(d["map"], p)
+    except OSError:
+        same = False
+    if same:
+        raise SceneError(f"{p}: map: {d['map']} is this file itself (map: names a map_server YAML or a "
+                         f"MovingAI .map)")
+    try:
+        m = load_ros_map(d["map"], max_pixels=max_pixels, downsample=d["downsample"])
+    except SceneError as exc:
+        raise SceneError(f"{p}: map: {exc}") from None
+    return ros_scene(m, d["start"], d["goal"], name=d["name"], unknown=d["unknown"], frame=d["frame"],
+                     source=p, max_pixels=max_pixels, downsample=d["downsample"])
 
 
 def is_map_scene_file(path: str | os.PathLike) -> bool:

@@ -118,14 +118,36 @@ class SceneData(_Model):
     obstacles: list[ObstacleData] = []
     meta: dict[Annotated[str, Strict()], Any] = {}
 
+    @field_validator("name")
+    @classmethod
+    def _name_one_line(cls, v: str | None) -> str | None:
+        bad = _control_character(v)
+        if bad is not None:
+            raise ValueError(f"control character {bad} (a name is one line of printable text: it is "
+                             f"printed in summaries and tables)")
+        return v
+
     @field_validator("meta")
     @classmethod
     def _meta_known_keys(cls, v: dict[str, Any]) -> dict[str, Any]:
+        if isinstance(v.get("reachable"), AmbiguousNumber):
+            raise ValueError(f"meta.reachable must be true or false: {v['reachable'].reason}")
         if "reachable" in v and not isinstance(v["reachable"], bool):
             raise ValueError(f"meta.reachable must be true or false, not {_kind(v['reachable'])}")
         if "description" in v and not isinstance(v["description"], str):
             raise ValueError(f"meta.description must be a string, not {_kind(v['description'])}")
+        bad = _control_character(v.get("description", "").replace("\n", " ").replace("\t", " "))
+        if bad is not None:
+            raise ValueError(f"meta.description: control character {bad} (line breaks and tabs are fine)")
         return v
+
+
+def _control_character(v: str | None) -> str | None:
+    """'U+001B at position 3' for the first control character of ``v`` (C0, DEL, C1), else None."""
+    for i, ch in enumerate(v or ""):
+        if ord(ch) < 0x20 or 0x7F <= ord(ch) < 0xA0:
+            return f"U+{ord(ch):04X} at position {i}"
+    return None
 
 
 _ALLOWED = {
@@ -577,6 +599,8 @@ def map_scene_from_data(data: dict[str, Any], source: str, *, default_name: str 
                          f"{', '.join(MAP_SCENE_KEYS)})")
     frame = data.get("frame", True)
     if not isinstance(frame, bool):
+        if isinstance(frame, AmbiguousNumber):
+            raise SceneError(f"{source}: frame: expected true or false: {frame.reason}")
         raise SceneError(f"{source}: frame: expected true or false, got {_kind(frame)}")
     try:
         model = SceneData.model_validate({k: data[k] for k in ("name", "start", "goal", "meta") if k in data})

@@ -33,6 +33,7 @@ from bugnav.errors import SceneError
 __all__ = ["AmbiguousNumber", "YamlLoader", "load_yaml", "yaml_error_line", "plain"]
 
 _INT = "tag:yaml.org,2002:int"
+_BOOL = "tag:yaml.org,2002:bool"
 _FLOAT = "tag:yaml.org,2002:float"
 _AMBIGUOUS = "tag:bugnav,2026:ambiguous-number"
 
@@ -61,6 +62,9 @@ def _yaml11_int(text: str) -> int | None:
 
 
 def _why(text: str) -> str:
+    if text.lower() in ("yes", "no", "on", "off"):
+        v = text.lower() in ("yes", "on")
+        return f"{text!r} is a YAML 1.1 boolean ({str(v).lower()} in YAML 1.1, a string in YAML 1.2)"
     t = text.lstrip("+-")
     sign = -1 if text.startswith("-") else 1
     v = _yaml11_int(text)
@@ -93,6 +97,13 @@ YamlLoader.yaml_implicit_resolvers = {
     first: [(tag, rx) for tag, rx in rules if tag not in (_INT, _FLOAT)]
     for first, rules in yaml.resolver.Resolver.yaml_implicit_resolvers.items()
 }
+# Booleans: YAML 1.2's true/false; YAML 1.1's yes/no/on/off are strings in YAML 1.2 (refused where a
+# boolean belongs, with the reason; plain strings in name and meta).
+YamlLoader.yaml_implicit_resolvers = {
+    first: [(tag, rx) for tag, rx in rules if tag != _BOOL]
+    for first, rules in YamlLoader.yaml_implicit_resolvers.items()
+}
+YamlLoader.add_implicit_resolver(_BOOL, re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"), list("tTfF"))
 _DIGITS = list("-+0123456789")
 # The forms the two YAML versions disagree on first (resolvers are tried in the order added).
 YamlLoader.add_implicit_resolver(
@@ -107,6 +118,8 @@ YamlLoader.add_implicit_resolver(
       | [0-9]*\.[0-9]*_[0-9_]*(?:[eE][-+]?[0-9]+)?
     )$""", re.X),
     _DIGITS)
+YamlLoader.add_implicit_resolver(
+    _AMBIGUOUS, re.compile(r"^(?:yes|Yes|YES|no|No|NO|on|On|ON|off|Off|OFF)$"), list("yYnNoO"))
 YamlLoader.add_implicit_resolver(_INT, re.compile(r"^[-+]?(?:0|[1-9][0-9]*)$"), _DIGITS)
 YamlLoader.add_implicit_resolver(
     _FLOAT, re.compile(r"^[-+]?(?:[0-9]+\.[0-9]*|\.[0-9]+|[0-9]+)(?:[eE][-+]?[0-9]+)?$"), _DIGITS + ["."])
@@ -153,7 +166,16 @@ def _construct_yaml_map(loader: Any, node: yaml.MappingNode) -> Any:
     data.update(_construct_mapping_no_duplicates(loader, node))
 
 
+def _refuse_tag(loader: Any, node: yaml.Node) -> Any:
+    tag = node.tag.replace("tag:yaml.org,2002:", "!!")
+    raise yaml.constructor.ConstructorError(
+        None, None, f"tag '{tag}' is not allowed (bugnav files hold JSON's types: mappings, lists, strings, "
+                    f"numbers, booleans, null)", node.start_mark)
+
+
 YamlLoader.add_constructor("tag:yaml.org,2002:map", _construct_yaml_map)
+for _tag in ("set", "omap", "pairs"):
+    YamlLoader.add_constructor(f"tag:yaml.org,2002:{_tag}", _refuse_tag)
 YamlLoader.add_constructor(_FLOAT, _construct_float)
 YamlLoader.add_constructor(_AMBIGUOUS, _construct_ambiguous)
 
@@ -172,16 +194,58 @@ def yaml_error_line(exc: yaml.YAMLError) -> str:
     return "not valid YAML: " + " ".join(str(exc).split())
 
 
+#: aliases may expand the data to at most this many values, or MAX_ALIAS_RATIO times the values written
+MAX_ALIAS_VALUES = 1_000_000
+MAX_ALIAS_RATIO = 4
+
+
+def _check_aliases(data: Any, source: str) -> None:
+    """Refuse data whose aliases refer to themselves (a cycle: every reader would recurse forever) or
+    expand it to far more values than the file holds (an alias bomb: ``a: &a [x, x], b: &b [*a, *a],
+    ...`` is 2^n values in n lines). Both are found in one pass over the distinct objects."""
+    sizes: dict[int, int] = {}
+    on_path: set[int] = set()
+    distinct = 0
+    stack: list[tuple[Any, bool]] = [(data, False)]
+    while stack:
+        v, done = stack.pop()
+        if not isinstance(v, dict | list):
+            continue
+        k = id(v)
+        children = list(v.values()) if isinstance(v, dict) else v
+        if done:
+            on_path.discard(k)
+            sizes[k] = 1 + sum(sizes.get(id(c), 1) for c in children)
+            continue
+        if k in sizes:
+            continue
+        if k in on_path:
+            raise SceneError(f"{source}: not valid YAML: an alias refers to the mapping or list that "
+                             f"contains it (a cycle)")
+        on_path.add(k)
+        distinct += 1 + len(children)
+        stack.append((v, True))
+        stack.extend((c, False) for c in children if isinstance(c, dict | list))
+    total = sizes.get(id(data), 1)
+    if total > max(MAX_ALIAS_VALUES, MAX_ALIAS_RATIO * distinct):
+        raise SceneError(f"{source}: not valid YAML: its aliases expand {distinct:,} values to {total:,} "
+                         f"(more than {MAX_ALIAS_RATIO} x and more than {MAX_ALIAS_VALUES:,}: an alias bomb?)")
+
+
 def load_yaml(text: str, source: str) -> Any:
-    """Parse YAML text with :class:`YamlLoader`; a one-line :class:`SceneError` naming ``source``."""
+    """Parse YAML text with :class:`YamlLoader`; a one-line :class:`SceneError` naming ``source``.
+    Aliases that form a cycle or expand the data enormously are refused (:func:`_check_aliases`)."""
     try:
-        return yaml.load(text, Loader=YamlLoader)  # noqa: S506 (a SafeLoader subclass)
+        data = yaml.load(text, Loader=YamlLoader)  # noqa: S506 (a SafeLoader subclass)
     except yaml.YAMLError as e:
         raise SceneError(f"{source}: {yaml_error_line(e)}") from None
     except RecursionError:
         raise SceneError(f"{source}: not valid YAML: nested too deeply") from None
     except ValueError as e:  # a scalar a constructor could not convert
         raise SceneError(f"{source}: not valid YAML: {' '.join(str(e).split())}") from None
+    if "*" in text:  # aliases
+        _check_aliases(data, source)
+    return data
 
 
 def plain(v: Any) -> Any:
