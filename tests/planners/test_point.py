@@ -21,7 +21,7 @@ from bugnav.geometry.segments import polyline_length
 from bugnav.planners.registry import default_registry
 from bugnav.world.scene import Scene
 from bugnav.world.shapes import scene_polygons
-from tests.adversarial import adversarial_scenes
+from tests.adversarial import adversarial_scenes, degenerate_scenes
 from tests.hand_scenes import (
     ALONG_EDGE,
     BLOCK,
@@ -498,3 +498,52 @@ def test_complete_point_planners_on_adversarial_scenes(scene):
     for planner in COMPLETE_POINT:
         for direction in ("left", "right"):
             check_adversarial_run(scene, planner, direction, truth)
+
+
+def _extent(scene) -> float:
+    pts = scene.points()
+    return math.hypot(max(p[0] for p in pts) - min(p[0] for p in pts), max(p[1] for p in pts) - min(p[1] for p in pts))
+
+
+@settings(max_examples=80, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(degenerate_scenes())
+def test_every_point_planner_on_degenerate_scenes(scene):
+    """Spirals with S or T inside (or sealed), box edges lying on the M-line, vertices exactly on it
+    (diamonds, chevrons, stars), serpentines crossed many times, slits 1e-2 to 1e-8 of the scene wide,
+    integer grids (M-lines along edges and through vertices), rooms whose hit point is met again from
+    inside; exact quarter turns and mirrors, scaled, shifted to 1e6 (tests/adversarial.py). Every
+    complete planner, both directions, with R = inf, a tenth of the scene and (TangentBug) 0: the
+    verdict, a free path, its bound; every heuristic one: a sound verdict or a reason, never the cap."""
+    from bugnav.world.validate import validate_scene
+
+    assume(scene is not None)
+    try:
+        validate_scene(scene)
+    except bugnav.SceneError:
+        assume(False)
+    truth = bugnav.reachable(scene)
+    for planner in COMPLETE_POINT:
+        for direction in ("left", "right"):
+            check_adversarial_run(scene, planner, direction, truth)
+    R = 0.1 * _extent(scene)
+    for planner, direction, r0 in COMPLETE_CASES + HEURISTIC_CASES:
+        if r0 is None or math.isinf(r0):
+            continue  # R = inf, and the tactile planners: above
+        kw = {"max_range": R if r0 > 0 else 0.0}
+        r = bugnav.run(scene, planner, direction, validate=False, **kw)
+        assert "safety cap" not in r.reason, (planner, direction, kw, r.reason)
+        if (planner, direction, r0) in COMPLETE_CASES:
+            assert (r.outcome == "reached") == truth, (planner, direction, kw, r.outcome, r.reason)
+            if r.bound is not None:
+                far = max(abs(v) for p in scene.points() for v in p)
+                assert r.path_length <= r.bound * (1 + 1e-9) + 1e4 * 2.2e-16 * far, (planner, kw, r.path_length)
+        else:
+            assert r.outcome != "reached" or truth
+            assert r.outcome != "unreachable" or not truth, (planner, direction, kw, r.reason)
+    for planner, direction, r0 in HEURISTIC_CASES:
+        if r0 is None or math.isinf(r0):
+            r = bugnav.run(scene, planner, direction, validate=False)
+            assert "safety cap" not in r.reason, (planner, direction, r.reason)
+            assert r.outcome != "reached" or truth
+            assert r.outcome != "unreachable" or not truth, (planner, direction, r.reason)

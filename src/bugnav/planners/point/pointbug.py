@@ -18,7 +18,9 @@ sudden point to sudden point, the one closest to the target). Unlike K-Bug it co
 point in view, not only the two ends of the obstacle in the way.
 
 The run ends ``failed`` when no new sudden point is in sight ("no unvisited sudden point") or when
-the best distance to T has not improved for 64 consecutive jumps ("no progress").
+the best distance to T has not improved for 64 consecutive jumps ("no progress"; an improvement
+counts when it is at least 1e-3 of the path walked since the last one, and 1e-6 of the scene's
+extent).
 """
 
 from __future__ import annotations
@@ -33,6 +35,12 @@ from bugnav.robots.ranging import RangingPointAutomaton, sensor_range
 from bugnav.types import FAILED, REACHED, Point
 
 PATIENCE = 64  # jumps without a new least distance to T before the run is declared stuck
+#: a new least distance to T counts as progress when it beats the previous one by at least this
+#: fraction of the path walked since then (and by 1e-6 of the scene's extent): with a finite range the
+#: sudden points on the range circle move with the robot, and a cycle among them can approach a limit
+#: cycle by ever smaller steps, each a "new least distance" (in a cup around S: 0.09 mm, 0.19 mm,
+#: 0.12 mm, ... per 4.7 m walked, until the safety cap)
+PROGRESS = 1e-3
 
 
 class PointBug:
@@ -49,6 +57,8 @@ class PointBug:
     def run(self, robot: RangingPointAutomaton) -> tuple[str, str]:
         T = robot.goal
         tl = robot.tolerance.length
+        step = max(robot.tolerance.scaled(1e4), tl)
+        walked = 0.0  # since the last progress
         visited: list[Point] = [robot.position]
         d_min = robot.distance_to(T)
         stale = 0
@@ -74,11 +84,12 @@ class PointBug:
 
             P = min(fresh, key=turn).point
             robot.mark("vertex")
+            walked += math.dist(x, P)
             robot.move_toward(P)
             visited.append(robot.position)
             d = robot.distance_to(T)
-            if d < d_min - tl:
-                d_min, stale = d, 0
+            if d < d_min - max(step, PROGRESS * walked):
+                d_min, stale, walked = d, 0, 0.0
             else:
                 stale += 1
                 if stale >= PATIENCE:
