@@ -6,6 +6,13 @@ Counts wrong verdicts (against bugnav.reachable), bound violations, paths that e
 (shapely, 1e-7 deep) and capped runs.
 
     .venv/bin/python benchmarks/check_correctness.py [N]     # default N = 1000
+    .venv/bin/python benchmarks/check_correctness.py N adversarial   # tests/adversarial.py's families
+
+With ``adversarial`` the scenes are drawn from tests/adversarial.py instead, half from its first
+families (hooks, holes, combs, zigzags, cups) and half from its degenerate ones (spirals, M-line edges
+and vertices, serpentines, slits, integer grids, rooms), each mirrored, rotated, scaled and shifted
+by the seed; the range-sensing planners also run with R = a tenth of the scene (and TangentBug with
+R = 0), and the heuristic planners run too (counted: wrong verdicts and capped runs).
 """
 
 from __future__ import annotations
@@ -38,13 +45,47 @@ def scene_for(seed: int):
     return generate(GENERATED_KINDS[(seed // 3) % len(GENERATED_KINDS)], seed, 1)[0]
 
 
-def _check(seeds: list[int]) -> tuple[Counter, list[str]]:
+def adversarial_for(seed: int):
+    import math
+    import random
+
+    from adversarial import DEGENERATE_KINDS, KINDS, adversarial_scene, degenerate_scene
+
+    rng = random.Random(seed)
+    u = [rng.random() for _ in range(12)]
+    if seed % 2 == 0:
+        return adversarial_scene(rng.choice(KINDS), u, where=rng.randrange(4), swap=rng.random() < 0.5,
+                                 mirror=rng.random() < 0.5, angle=rng.choice([0.0, math.pi / 2, 1.0, -2.5]),
+                                 scale=rng.choice([1.0, 1e-3, 1e3]), shift=rng.choice([(0.0, 0.0), (1e6, -1e6)]))
+    return degenerate_scene(rng.choice(DEGENERATE_KINDS), u, where=rng.randrange(4), swap=rng.random() < 0.5,
+                            quarter=rng.randrange(4), mirror=rng.random() < 0.5,
+                            scale=rng.choice([1.0, 2.0**-10, 1e-3, 1e3]),
+                            shift=rng.choice([(0.0, 0.0), (1e6, 0.0), (1e6, -1e6)]),
+                            angle=rng.choice([0.0, 0.0, 1e-9, 0.3]))
+
+
+def _cases(spec, ext: float, adversarial: bool):
+    """(direction, parameters) of the runs of ``spec``: both directions; with ``adversarial`` also R = a
+    tenth of the scene's extent, and R = 0 for TangentBug."""
+    dirs = ("left", "right") if spec.takes("direction") else (None,)
+    ranges: tuple = ({},)
+    if adversarial and spec.takes("max_range"):
+        ranges = ({}, {"max_range": 0.1 * ext}) + (({"max_range": 0.0},) if spec.name == "tangentbug" else ())
+    return [(d, kw) for d in dirs for kw in ranges]
+
+
+def _check(seeds: list[int], adversarial: bool = False) -> tuple[Counter, list[str]]:
+    import math
+
     reg = default_registry()
-    planners = [s for s in reg if s.robot == POINT and s.complete]
+    planners = [s for s in reg if s.robot == POINT and (s.complete or adversarial)]
     c: Counter = Counter()
     notes: list[str] = []
     for seed in seeds:
-        sc = scene_for(seed)
+        sc = adversarial_for(seed) if adversarial else scene_for(seed)
+        if sc is None:
+            c["invalid scenes skipped"] += 1
+            continue
         try:
             bugnav.validate_scene(sc)
         except bugnav.SceneError as exc:
@@ -54,20 +95,27 @@ def _check(seeds: list[int]) -> tuple[Counter, list[str]]:
         truth = bugnav.reachable(sc)
         c["scenes"] += 1
         c["unreachable scenes"] += not truth
-        shrunk = [p.buffer(-1e-7) for p in scene_polygons(sc)]
+        pts = sc.points()
+        xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+        ext = math.hypot(max(xs) - min(xs), max(ys) - min(ys))
+        far = max(abs(v) for p in pts for v in p)
+        depth = max(1e-7 * ext, 1e4 * 2.2e-16 * far) if adversarial else 1e-7
+        shrunk = [p.buffer(-depth) for p in scene_polygons(sc)]
         for spec in planners:
-            dirs = ("left", "right") if spec.takes("direction") else (None,)
-            for d in dirs:
-                r = bugnav.run(sc, spec.name, d, validate=False)
-                key = spec.name
+            for d, kw in _cases(spec, ext, adversarial):
+                r = bugnav.run(sc, spec.name, d, validate=False, **kw)
+                key = spec.name + ("" if not kw else f" R={'0' if kw['max_range'] == 0 else 'ext/10'}")
                 c[(key, "runs")] += 1
-                if r.outcome == "failed":
+                if r.outcome == "failed" and (spec.complete or "safety cap" in r.reason):
                     c[(key, "capped")] += 1
                     notes.append(f"{sc.name} {key} {d}: {r.reason}")
+                elif r.outcome == "failed":
+                    pass  # a heuristic planner that gave up, with its reason
                 elif (r.outcome == "reached") != truth:
                     c[(key, "wrong")] += 1
                     notes.append(f"{sc.name} {key} {d}: {r.outcome} but reachable={truth}")
-                if r.bound is not None and r.path_length > r.bound * (1 + 1e-9):
+                slack = 1e4 * 2.2e-16 * far if adversarial else 0.0
+                if r.bound is not None and r.path_length > r.bound * (1 + 1e-9) + slack:
                     c[(key, "bound")] += 1
                     notes.append(f"{sc.name} {key} {d}: length {r.path_length} > bound {r.bound}")
                 line = shapely.LineString(r.path) if len(r.path) > 1 else None
@@ -77,13 +125,19 @@ def _check(seeds: list[int]) -> tuple[Counter, list[str]]:
     return c, notes
 
 
+def _check_adversarial(seeds: list[int]) -> tuple[Counter, list[str]]:
+    return _check(seeds, adversarial=True)
+
+
 def main() -> None:
     n = int(sys.argv[1]) if len(sys.argv) > 1 else 1000
-    total, notes, dt = parallel_counts(_check, list(range(n)), parts=32)
+    adversarial = len(sys.argv) > 2 and sys.argv[2] == "adversarial"
+    total, notes, dt = parallel_counts(_check_adversarial if adversarial else _check, list(range(n)), parts=32)
     names = sorted({k[0] for k in total if isinstance(k, tuple)})
     rows = [[p, total[(p, "runs")], total[(p, "wrong")], total[(p, "bound")], total[(p, "through")],
              total[(p, "capped")]] for p in names]
-    print(f"{total['scenes']} random scenes ({total['unreachable scenes']} unreachable, "
+    kind = "adversarial" if adversarial else "random"
+    print(f"{total['scenes']} {kind} scenes ({total['unreachable scenes']} unreachable, "
           f"{total['invalid scenes skipped']} invalid skipped), {dt:.1f} s on 2 processes")
     print(table(["planner", "runs", "wrong verdicts", "bound violations", "paths through obstacles",
                  "capped"], rows))
