@@ -321,3 +321,70 @@ def test_a_typo_is_named_with_a_suggestion(tmp_path, args, words):
     line = _one_error_line(_invoke(*[a.format(tmp=tmp_path) for a in args]), *words)
     assert "missing key" not in line and "more problem" not in line
     assert "Error" not in line.split(":", 1)[1] and "__" not in line and "``" not in line
+
+
+# ------------------------------------------------------------------ output files (adversarial review)
+def _special_file(tmp_path, monkeypatch, name):
+    """A symlink ``name`` to a UNIX socket in tmp_path: an existing path that is not a regular file,
+    like /dev/full (which the unfixed code replaced; a socket is harmless to replace, and opening it
+    fails at once instead of blocking like a FIFO)."""
+    import socket
+
+    monkeypatch.chdir(tmp_path)  # a short socket path (AF_UNIX allows about 100 bytes)
+    sock = socket.socket(socket.AF_UNIX)
+    sock.bind("sock")
+    sock.close()
+    link = tmp_path / name
+    link.symlink_to(tmp_path / "sock")
+    return link, tmp_path / "sock"
+
+
+@pytest.mark.parametrize("args, name", [
+    (["run", "block", "-p", "bug2", "-o", "{f}"], "r.json"),
+    (["run", "block", "-p", "bug2", "--plot", "{f}"], "r.png"),
+    (["planners", "-o", "{f}"], "p.json"),
+    (["scenes", "-o", "{f}"], "s.json"),
+    (["view", "block", "-p", "bug2", "-o", "{f}"], "v.html"),
+    (["show", "block", "-o", "{f}"], "b.png"),
+    (["generate", "maze", "--seed", "1", "--count", "1", "--out", "{tmp}", "--format", "json"], None),
+])
+def test_output_onto_a_device_is_refused_and_the_device_survives(tmp_path, monkeypatch, args, name):
+    """`-o x.json` with x.json -> /dev/full: the atomic write replaced /dev/full itself with a regular
+    file (as root; found in the adversarial review); a device, FIFO or socket is now refused in one line."""
+    import os
+    import stat
+
+    # generate writes maze-s1-000.json into the folder: that name is the link
+    link, target = _special_file(tmp_path, monkeypatch, name or "maze-s1-000.json")
+    r = _cli(*[a.format(f=link, tmp=tmp_path) for a in args])
+    mode = os.stat(target).st_mode
+    assert not stat.S_ISREG(mode), "the device was replaced by a regular file"
+    assert r.exit_code == 2, r.output
+    assert r.output.strip().count("\n") == 0 and "not a regular file" in r.output and str(link) in r.output
+
+
+@pytest.mark.parametrize("args, name", [
+    (["run", "block", "-p", "bug2", "-o", "{f}"], "r.json"),
+    (["run", "block", "-p", "bug2", "--plot", "{f}"], "r.png"),
+    (["planners", "-o", "{f}"], "p.txt"),
+    (["view", "block", "-p", "bug2", "-o", "{f}"], "v.html"),
+    (["show", "block", "-o", "{f}"], "b.png"),
+])
+def test_a_full_disk_leaves_an_existing_output_file_intact(tmp_path, monkeypatch, args, name):
+    """ENOSPC when the output reaches the disk: the file written before is kept byte for byte (it was
+    truncated by write_text before), no temporary file remains, and the line names the file."""
+    import os
+
+    f = tmp_path / name
+    f.write_bytes(b"earlier output\n")
+
+    def full(fd):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(os, "fsync", full)
+    r = _cli(*[a.format(f=f) for a in args])
+    monkeypatch.undo()
+    assert r.exit_code == 2, r.output
+    assert r.output.strip().splitlines()[-1] == f"error: {f}: No space left on device"
+    assert f.read_bytes() == b"earlier output\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == [name]

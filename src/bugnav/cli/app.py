@@ -356,8 +356,68 @@ def emit(text: str, out: str | os.PathLike[str] | None) -> None:
         typer.echo(text)
         return
     p = output_file(out, "--out", None)
-    p.write_text(text if text.endswith("\n") else text + "\n", encoding="utf-8")
+    write_output(p, text if text.endswith("\n") else text + "\n")
     typer.echo(f"wrote {p}", err=True)
+
+
+def _not_regular(p: Path) -> str | None:
+    """How an existing ``p`` (followed through symlinks) is not a regular file, or None."""
+    import stat
+
+    from bugnav.io.files import describe_mode
+
+    try:
+        st = os.stat(p)
+    except OSError:
+        return None
+    return None if stat.S_ISREG(st.st_mode) else describe_mode(st.st_mode)
+
+
+@contextlib.contextmanager
+def atomic_output(path: str | os.PathLike[str]):
+    """Write a command's output file atomically: yields a temporary path beside the target (with the
+    target's suffix, so that a picture's format is the same); when the block ends, the file is flushed
+    to disk and replaces the target in one ``os.replace`` - through a symlink, whose target is
+    replaced, never the link. A failure (``No space left on device``, ...) leaves an existing file
+    exactly as it was, removes the temporary file, and is one line naming the file. An existing
+    target that is not a regular file (a device such as /dev/full, a FIFO) is refused, not replaced."""
+    import secrets
+    import stat
+
+    p = Path(path)
+    why = _not_regular(p)
+    if why is not None:
+        raise BugnavError(f"{p}: is {why}, not a regular file (bugnav writes its output only to regular files)")
+    real = Path(os.path.realpath(p))
+    tmp = real.with_name(f".{real.stem}.{secrets.token_hex(6)}.tmp{real.suffix}")
+    try:
+        mode = stat.S_IMODE(os.stat(real).st_mode)
+    except OSError:
+        mode = None
+    try:
+        yield tmp
+        fd = os.open(tmp, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+        if mode is not None:
+            os.chmod(tmp, mode)
+        os.replace(tmp, real)
+    except OSError as exc:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise BugnavError(f"{p}: {exc.strerror or exc}") from None
+    except BaseException:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise
+
+
+def write_output(path: str | os.PathLike[str], text: str) -> None:
+    """``text`` (UTF-8) to the file ``path``, atomically (:func:`atomic_output`)."""
+    with atomic_output(path) as tmp:
+        tmp.write_text(text, encoding="utf-8")
 
 
 def dump_json(data: Any, out: str | os.PathLike[str] | None = None) -> None:
@@ -389,6 +449,10 @@ def output_file(path: str | os.PathLike[str], option: str = "--out",
     p = Path(path)
     if p.is_dir():
         raise BugnavError(f"{option} {p}: is a folder; give a file name")
+    why = _not_regular(p)
+    if why is not None:  # a device (/dev/full), a FIFO: never replaced by a regular file
+        raise BugnavError(f"{option} {p}: is {why}, not a regular file (bugnav writes its output only to "
+                          f"regular files)")
     if suffixes is not None and p.suffix.lower() not in suffixes:
         got = f"'{p.suffix}'" if p.suffix else "no extension"
         raise BugnavError(f"{option} {p}: the file name must end in {_or(suffixes)} (it has {got})")

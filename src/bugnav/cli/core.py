@@ -17,6 +17,7 @@ import typer
 from bugnav.cli.app import (
     PICTURES,
     app,
+    atomic_output,
     cli_errors,
     dump_json,
     jsonable,
@@ -26,6 +27,7 @@ from bugnav.cli.app import (
     output_folder,
     print_table,
     progress_bar,
+    write_output,
 )
 from bugnav.errors import BugnavError
 
@@ -173,10 +175,11 @@ def run_cmd(
         for pic in pictures:
             from bugnav.viz.plot import plot_run
 
-            plot_run(sc, result, out=pic)
+            with atomic_output(pic) as tmp:
+                plot_run(sc, result, out=tmp)
             written.append(pic)
         if data_file is not None:
-            data_file.write_text(result_json(result) + "\n", encoding="utf-8")
+            write_output(data_file, result_json(result) + "\n")
             written.append(data_file)
         if as_json:
             typer.echo(result_json(result))

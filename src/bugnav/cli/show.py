@@ -7,7 +7,7 @@ from pathlib import Path
 
 import typer
 
-from bugnav.cli.app import app, cli_errors
+from bugnav.cli.app import app, atomic_output, cli_errors
 from bugnav.errors import BugnavError
 
 #: the picture formats ``show`` writes (matplotlib picks the format from the extension)
@@ -30,6 +30,14 @@ def check_out(out: str) -> str:
                           f"(got {shown})")
     if os.path.isdir(out):
         raise BugnavError(f"{out}: is a folder; give a file name for --out")
+    parent = os.path.dirname(out)
+    p = parent
+    while p and not os.path.exists(p):
+        p = os.path.dirname(p)
+    if p and not os.path.isdir(p):
+        raise BugnavError(f"{out}: cannot write there: {p} is a file, not a folder")
+    if parent:
+        os.makedirs(parent, exist_ok=True)
     return out
 
 
@@ -51,7 +59,8 @@ def show_command(
 
         free = free_area(sc)
         fig = plot_scene(sc, free=free)
-        save(fig, target)
+        with atomic_output(target) as tmp:
+            save(fig, tmp)
         xmin, xmax, ymin, ymax = fig.axes[0].get_xlim() + fig.axes[0].get_ylim()
         typer.echo(f"wrote {target} - {scene_title(sc, free)}")
         typer.echo(f"  view x {xmin:.4g} .. {xmax:.4g}, y {ymin:.4g} .. {ymax:.4g}")

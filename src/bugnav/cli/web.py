@@ -9,7 +9,7 @@ from typing import Any
 
 import typer
 
-from bugnav.cli.app import app, choose, cli_errors, names, num, output_file
+from bugnav.cli.app import app, choose, cli_errors, names, num, output_file, write_output
 from bugnav.errors import BugnavError
 
 DIRECTIONS = ("left", "right")
@@ -68,7 +68,7 @@ def view_cmd(
         sc = resolve_scene(scene)
         results = view_runs(sc, [s.name for s in specs], dirs, seed)
         text = html(results, sc, optimal=optimal)
-        Path(out).write_text(text, encoding="utf-8")
+        write_output(out, text)
         for r in results:
             typer.echo(f"{r.planner}{f' ({r.direction})' if r.direction else ''}: {r.outcome}"
                        f"{f' - {r.reason}' if r.reason else ''}, length {num(r.path_length)}")

@@ -819,11 +819,16 @@ def save_scene(scene: Scene, path: str | os.PathLike[str]) -> None:
     real = os.path.realpath(target)  # write through a symlink, do not replace it
     folder = os.path.dirname(real) or "."
     try:
-        mode = stat.S_IMODE(os.stat(real).st_mode)
+        st = os.stat(real)
+        mode = stat.S_IMODE(st.st_mode)
     except FileNotFoundError:
-        mode = None
+        mode = st = None
     except OSError as e:
         raise BugnavError(f"{target}: cannot write ({e.strerror or e})") from None
+    if st is not None and not stat.S_ISREG(st.st_mode):  # /dev/full, a FIFO: never replaced by a file
+        from bugnav.io.files import describe_mode
+
+        raise BugnavError(f"{target}: cannot write: it is {describe_mode(st.st_mode)}, not a regular file")
     tmp = os.path.join(folder, f".{os.path.basename(real)}.{secrets.token_hex(6)}.tmp")
     try:
         fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)  # the umask applies
