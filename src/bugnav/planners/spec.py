@@ -46,7 +46,9 @@ class PlannerSpec:
     bound_text : the worst-case path-length bound as text ("" if none is known)
     bound : ``bound(metrics) -> float | None``, the bound on a scene (see :mod:`bugnav.planners.bounds`)
     run_bound : ``run_bound(metrics, hits) -> float``, for a bound stated in terms of the run's hit
-        points per obstacle (``hits[i]`` on obstacle i); the Result carries it instead of ``bound``
+        points per obstacle (``hits[i]`` on obstacle i); the Result carries it instead of ``bound``.
+        A built planner may carry its own ``run_bound`` (read after its run; None: the spec's), for a
+        bound that depends on its parameters - TangentBug's with R = 0 is Alg2's
     robot : :data:`~bugnav.types.POINT` or :data:`~bugnav.types.VEHICLE`
     description : one line: what the planner does
     """
