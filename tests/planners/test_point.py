@@ -21,7 +21,7 @@ from bugnav.geometry.segments import polyline_length
 from bugnav.planners.registry import default_registry
 from bugnav.world.scene import Scene
 from bugnav.world.shapes import scene_polygons
-from tests.adversarial import adversarial_scenes
+from tests.adversarial import adversarial_scenes, degenerate_scenes
 from tests.hand_scenes import (
     ALONG_EDGE,
     BLOCK,
@@ -359,8 +359,68 @@ def _check_all_complete(scene):
     assert library_bound(scene_metrics(scene)) == pytest.approx(bound, rel=1e-12)  # two independent counts
     for planner, direction, R in COMPLETE_CASES:
         r = check_complete(scene, planner, direction, R, truth)
-        if planner == "tangentbug":
+        if planner == "tangentbug" and R > 0:
             assert r.path_length <= bound * (1 + 1e-9), (direction, R, r.path_length, bound)
+        if planner == "tangentbug" and R == 0:  # tactile: Alg2, with Alg2's bound (tactile_tangentbug_bound)
+            assert r.bound == pytest.approx(tactile_tangentbug_bound(scene, r), rel=1e-12)
+            assert r.path_length <= r.bound * (1 + 1e-9), (direction, R, r.path_length, r.bound)
+
+
+def tactile_tangentbug_bound(scene: Scene, r) -> float:
+    """Alg2's D + Σh_i·p_i, counted here: h_i the run's hit points nearest obstacle i (shapely)."""
+    polys = scene_polygons(scene)
+    hits = [0] * len(polys)
+    for h in r.hit_points:
+        hits[min(range(len(polys)), key=lambda i: polys[i].distance(ShPoint(h)))] += 1
+    return scene.D + sum(k * p.length for k, p in zip(hits, polys, strict=True))
+
+
+# A room whose door is a slit 1e-6 wide, S inside, T outside (tests/adversarial.py, kind "gap"): the
+# ray toward T from the slit's inner corner meets the slit's far face 0.0085 in. Tactile TangentBug
+# without Alg2's rule (c) walked round the room and left 2e-5 further in, thousands of times, and
+# ended at the safety cap (length 694 against its bound 503).
+SLIT_ROOM = Scene((8.49977278692326, 0.700448703967385), (0.0, 0.0), [[
+    (5.865586472130326, -8.09020765463706), (5.865586472130326, 0.32839864922906165),
+    (6.311171933492181, 0.32839864922906165), (6.311171933492181, -7.644622193275206),
+    (10.49977278692326, -7.644622193275206), (10.49977278692326, 7.644622193275206),
+    (6.311171933492181, 7.644622193275206), (6.311171933492181, 0.3283996492290617),
+    (5.865586472130326, 0.3283996492290617), (5.865586472130326, 8.09020765463706),
+    (10.945358248285116, 8.09020765463706), (10.945358248285116, -8.09020765463706)]], name="slit_room")
+
+
+@pytest.mark.parametrize("direction", ["auto", "left", "right"])
+@pytest.mark.parametrize("R", [0.0, 1e-12])
+def test_tactile_tangentbug_through_a_slit_door(direction, R):
+    """R = 0 (and R below the length tolerance) is Alg2: rule (c) turns the robot back at L_1."""
+    from bugnav.world.validate import validate_scene
+
+    validate_scene(SLIT_ROOM)
+    for sc in (SLIT_ROOM, mirrored(SLIT_ROOM), shifted_scaled(SLIT_ROOM, 1e3, (1e6, -1e6))):
+        r = bugnav.run(sc, "tangentbug", direction, max_range=R)
+        a = bugnav.run(sc, "alg2", "right" if direction == "right" else "left")
+        assert r.outcome == "reached", r.reason
+        assert r.path == a.path and r.bound == a.bound  # the same run as Alg2's
+        assert r.path_length <= r.bound
+        assert not path_enters_obstacle(sc, r.path, 1e-7 * sc.D)
+    assert bugnav.run(SLIT_ROOM, "tangentbug", direction, max_range=2.0).bound > 500  # R > 0: TangentBug's
+
+
+def mirrored(sc: Scene) -> Scene:
+    from bugnav.world.scene import Obstacle
+
+    return Scene((-sc.start[0], sc.start[1]), (-sc.goal[0], sc.goal[1]),
+                 [Obstacle.of([(-x, y) for x, y in o.shell], [[(-x, y) for x, y in h] for h in o.holes])
+                  for o in sc.obstacles], name=sc.name + "-mirror")
+
+
+def shifted_scaled(sc: Scene, k: float, off) -> Scene:
+    from bugnav.world.scene import Obstacle
+
+    def f(p):
+        return (p[0] * k + off[0], p[1] * k + off[1])
+
+    return Scene(f(sc.start), f(sc.goal), [Obstacle.of([f(p) for p in o.shell], [[f(p) for p in h] for h in o.holes])
+                                           for o in sc.obstacles], name=sc.name + "-far")
 
 
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
@@ -438,3 +498,52 @@ def test_complete_point_planners_on_adversarial_scenes(scene):
     for planner in COMPLETE_POINT:
         for direction in ("left", "right"):
             check_adversarial_run(scene, planner, direction, truth)
+
+
+def _extent(scene) -> float:
+    pts = scene.points()
+    return math.hypot(max(p[0] for p in pts) - min(p[0] for p in pts), max(p[1] for p in pts) - min(p[1] for p in pts))
+
+
+@settings(max_examples=80, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(degenerate_scenes())
+def test_every_point_planner_on_degenerate_scenes(scene):
+    """Spirals with S or T inside (or sealed), box edges lying on the M-line, vertices exactly on it
+    (diamonds, chevrons, stars), serpentines crossed many times, slits 1e-2 to 1e-8 of the scene wide,
+    integer grids (M-lines along edges and through vertices), rooms whose hit point is met again from
+    inside; exact quarter turns and mirrors, scaled, shifted to 1e6 (tests/adversarial.py). Every
+    complete planner, both directions, with R = inf, a tenth of the scene and (TangentBug) 0: the
+    verdict, a free path, its bound; every heuristic one: a sound verdict or a reason, never the cap."""
+    from bugnav.world.validate import validate_scene
+
+    assume(scene is not None)
+    try:
+        validate_scene(scene)
+    except bugnav.SceneError:
+        assume(False)
+    truth = bugnav.reachable(scene)
+    for planner in COMPLETE_POINT:
+        for direction in ("left", "right"):
+            check_adversarial_run(scene, planner, direction, truth)
+    R = 0.1 * _extent(scene)
+    for planner, direction, r0 in COMPLETE_CASES + HEURISTIC_CASES:
+        if r0 is None or math.isinf(r0):
+            continue  # R = inf, and the tactile planners: above
+        kw = {"max_range": R if r0 > 0 else 0.0}
+        r = bugnav.run(scene, planner, direction, validate=False, **kw)
+        assert "safety cap" not in r.reason, (planner, direction, kw, r.reason)
+        if (planner, direction, r0) in COMPLETE_CASES:
+            assert (r.outcome == "reached") == truth, (planner, direction, kw, r.outcome, r.reason)
+            if r.bound is not None:
+                far = max(abs(v) for p in scene.points() for v in p)
+                assert r.path_length <= r.bound * (1 + 1e-9) + 1e4 * 2.2e-16 * far, (planner, kw, r.path_length)
+        else:
+            assert r.outcome != "reached" or truth
+            assert r.outcome != "unreachable" or not truth, (planner, direction, kw, r.reason)
+    for planner, direction, r0 in HEURISTIC_CASES:
+        if r0 is None or math.isinf(r0):
+            r = bugnav.run(scene, planner, direction, validate=False)
+            assert "safety cap" not in r.reason, (planner, direction, r.reason)
+            assert r.outcome != "reached" or truth
+            assert r.outcome != "unreachable" or not truth, (planner, direction, r.reason)
