@@ -13,13 +13,13 @@ import math
 
 import pytest
 import shapely
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from shapely.geometry import Point as ShPoint
 
 import bugnav
 from bugnav.geometry.segments import polyline_length
 from bugnav.planners.registry import default_registry
-from bugnav.world.scene import Scene
+from bugnav.world.scene import Obstacle, Scene
 from bugnav.world.shapes import scene_polygons
 from tests.adversarial import adversarial_scenes, degenerate_scenes
 from tests.hand_scenes import (
@@ -441,8 +441,21 @@ def test_complete_range_planners_on_bending_walls(scene):
     _check_all_complete(scene)
 
 
+# found by this test (unseeded) before PointBug's progress rule needed a real gain: T sealed in a
+# square room, PointBug (right, R = 2) ran to the safety cap gaining ever less each cycle
+_SEALED_T = Scene(
+    (2.4115556471357835, 1.380612998503985), (18.243805503572524, 13.624061330457591),
+    [Obstacle.of(((16.513267628411516, 11.893523455296583), (19.974343378733533, 11.893523455296583),
+               (19.974343378733533, 15.3545992056186), (16.513267628411516, 15.3545992056186)),
+              (((17.48120300040523, 12.861458827290297), (19.006408006739818, 12.861458827290297),
+                (19.006408006739818, 14.386663833624885), (17.48120300040523, 14.386663833624885)),)),
+     Obstacle.of(((19.055747, 18.479112), (20.016072, 19.364388), (17.354705, 20.91323), (17.373206, 18.935681),
+               (15.53387, 17.026083), (19.237219, 17.249818)))])
+
+
 @settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(scenes(enclose_probability=0.2))
+@example(_SEALED_T)
 def test_heuristic_planners_end_with_a_sound_verdict_or_a_reason(scene):
     truth = bugnav.reachable(scene)
     for planner, direction, R in HEURISTIC_CASES:
