@@ -127,23 +127,18 @@ def test_the_heuristic_vehicle_planners_never_run_to_the_time_limit_on_the_built
     runs = json.loads((Path(__file__).resolve().parents[1] / "golden" / "runs.json").read_text())
     heuristic = {s.name for s in bugnav.planners() if s.robot == "vehicle" and not s.complete}
     timeouts = [(e["scene"], e["planner"]) for e in runs if e["outcome"] == "timeout"]
-    assert not [t for t in timeouts if t[1] in heuristic and t != KNOWN_MBUG_TIMEOUT]
-    assert sorted(timeouts) == sorted([("spiral", "distbug-vehicle"), KNOWN_MBUG_TIMEOUT])
+    assert not [t for t in timeouts if t[1] in heuristic]
+    assert timeouts == [("spiral", "distbug-vehicle")]
 
 
-# The reworked M-Bug (one decision per obstacle) creeps round the spiral's walls: 290 hit/leave events,
-# each hit 0.15-0.3 m along from the last, revisiting places laps apart, until the time limit (726 m,
-# 1014 s). The loop watch needs a repeated lap and does not see it; before the rework it stalled there.
-# Known and open (issue 8, section 4): this test fails - and must then be made a plain test - once
-# M-Bug's spiral run ends as a loop.
-KNOWN_MBUG_TIMEOUT = ("spiral", "mbug")
-
-
-@pytest.mark.xfail(strict=True, reason="M-Bug in the spiral still runs to the time limit (issue 8, section 4)")
 def test_mbug_in_the_spiral_ends_as_a_loop_not_at_the_time_limit():
-    import json
-    from pathlib import Path
-
-    runs = json.loads((Path(__file__).resolve().parents[1] / "golden" / "runs.json").read_text())
-    (entry,) = [e for e in runs if (e["scene"], e["planner"]) == KNOWN_MBUG_TIMEOUT]
-    assert entry["outcome"] == "failed" and entry["reason"].startswith("loop")
+    """M-Bug creeps round the spiral's corridors (hit and leave points 0.15-0.3 m apart) and came back
+    to its second hit point, from the same place and on the same side, 280 m later: its decisions
+    repeat. It used to run to the time limit (726 m, 1014 s); it now ends ``failed`` ("loop") when the
+    decision repeats - one period after the loop began, well within two."""
+    for seed in (0, 1):
+        r = bugnav.run("spiral", "mbug", seed=seed)
+        assert r.outcome == "failed" and r.reason.startswith("loop: hit point"), (seed, r.reason)
+        (loop,) = [e for e in r.events if e.kind == "loop"]
+        assert loop.path_index == len(r.path) - 1
+        assert r.extra["sim_time"] < 0.6 * r.extra["time_limit"]

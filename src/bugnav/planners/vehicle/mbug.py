@@ -56,7 +56,7 @@ def _at_edge(ranges, hit, labels, X, back, n, cyclic, max_range):
 
 @nb.njit(cache=True)
 def walk_obstacle(px, py, hit, ranges, labels, run_start, run_end, full, b0, s, gap, cyclic, visited, far, ox, oy,
-                  narrow, depth, cx, cy):
+                  narrow, depth, cx, cy, kx, ky):
     """:func:`bugnav.sensing.endpoints.boundary_endpoint` that also marks, in ``visited`` (one flag per
     run), the runs the walk took as the same obstacle, and reports what lies beyond the endpoint.
 
@@ -73,8 +73,11 @@ def walk_obstacle(px, py, hit, ranges, labels, run_start, run_end, full, b0, s, 
     the scan sees through it: some beam between its two sides returns nothing, or a point beyond the
     line joining them (seen from the sensor at (ox, oy)) and more than ``depth`` from both. A pocket (the slot
     between two teeth of a comb, a tip and the face behind it seen in two beams) is not seen through:
-    it is part of the obstacle. So is a narrow opening whose middle is within 0.3 m of a point of
-    (cx, cy): the gaps the robot found it could not drive through.
+    it is part of the obstacle. So is an opening narrower than 1.5 ``narrow`` whose middle is within
+    0.3 m of a point of (cx, cy), or whose near side (the run's end) is within 0.15 m of the point of
+    (kx, ky) of the same row: the gaps the robot found closed (too narrow seen from near, or no
+    headway through them) - seen from afar and obliquely, a gap's far side shows its returns farther
+    on than its corner and the gap looks wider than it is.
 
     Returns (endpoint beam or -1 when the side is closed, the beam of the nearest return of another
     run beyond the endpoint within half a turn (-1: none), its distance to the endpoint).
@@ -148,13 +151,13 @@ def walk_obstacle(px, py, hit, ranges, labels, run_start, run_end, full, b0, s, 
             visited[nxt] = True
             cur = nxt
             continue
-        if near >= 0 and dnear < narrow:
+        if near >= 0 and dnear < 1.5 * narrow:
             mx = 0.5 * (px[X] + px[near])
             my = 0.5 * (py[X] + py[near])
             shut = False
             for c in range(cx.shape[0]):
-                if math.hypot(mx - cx[c], my - cy[c]) < 0.3:
-                    shut = True  # a gap this robot found it cannot drive through
+                if math.hypot(mx - cx[c], my - cy[c]) < 0.3 or math.hypot(px[X] - kx[c], py[X] - ky[c]) < 0.15:
+                    shut = True  # a gap this robot found closed
             if shut:
                 nxt = labels[near]
                 if visited[nxt]:
@@ -162,6 +165,7 @@ def walk_obstacle(px, py, hit, ranges, labels, run_start, run_end, full, b0, s, 
                 visited[nxt] = True
                 cur = nxt
                 continue
+        if near >= 0 and dnear < narrow:
             # is the opening seen through? the beams strictly between X and near
             nx = -(py[near] - py[X])
             ny = px[near] - px[X]
@@ -240,6 +244,8 @@ class MBug(VehiclePlanner):
         self.gap_time = 3.0  # no headway in a gap for this long shuts it, s
         self.jump_steps = 5  # an endpoint more than 1 m from the one tracked is taken after this many steps
         self.gap_margin = positive("gap_margin", gap_margin)
+        self.repeat_dist = 0.3  # a hit point this close to an earlier one, same side: a repeat, m
+        self.repeat_lap = 2.0  # ... once the robot has driven this far since, m
 
     def _begin(self) -> None:
         self.offset = self.r + self.margin  # L/2 + margin
@@ -255,9 +261,15 @@ class MBug(VehiclePlanner):
         self.far = math.inf
         self.depth = self.offset + 0.2  # a narrow gap must be seen through this deep, m
         self.jumps = 0
-        self.closed = np.zeros((0, 2))  # middles of the gaps found too narrow on the way through
+        # the gaps found closed: rows (middle x, y, near side's corner x, y)
+        self.closed = np.zeros((0, 4))
+        self.edge: tuple[Point, Point] | None = None  # this side's endpoint and the return beyond it
         self.gate_since: tuple[Point, float] | None = None  # (where, when) the robot last moved in a gap
         self.g = self.gap  # the gap of this step's walks: ``gap + 0.02`` to decide, ``gap`` to keep to it
+        self.odometer = 0.0  # distance driven so far (from the odometry poses), m
+        self.last: Point | None = None
+        # the decisions taken: (robot's position, H_i, side, odometer, gaps known closed) - ``_repeats``
+        self.hits: list[tuple[Point, Point, int, float, int]] = []
 
     # the scan seen as obstacles ----------------------------------------------------------------
     def _walk(self, sc: Scan, beam: int, s: int):
@@ -265,7 +277,7 @@ class MBug(VehiclePlanner):
         vis = np.zeros(len(rs), dtype=np.bool_)
         e, yb, yd = walk_obstacle(sc.px, sc.py, sc.hit, sc.ranges, labels, rs, re, full, beam, s, self.g,
                                   sc.cyclic, vis, self.far, sc.x, sc.y, 2.0 * self.offset, self.depth,
-                                  self.closed[:, 0], self.closed[:, 1])
+                                  self.closed[:, 0], self.closed[:, 1], self.closed[:, 2], self.closed[:, 3])
         return int(e), int(yb), float(yd), vis
 
     def _same_obstacle(self, sc: Scan, b: int, s: int, label: int) -> bool:
@@ -289,6 +301,9 @@ class MBug(VehiclePlanner):
         x = obs.position
         if self.start is None:
             self.start = x
+        if self.last is not None:
+            self.odometer += dist(self.last, x)
+        self.last = x
         self.far = obs.max_range
         events: list[tuple[str, Point, str]] = []
         if self.state == "gap":
@@ -337,8 +352,14 @@ class MBug(VehiclePlanner):
         events.append(("hit", H, f"{why}, seen from ({x[0]:.3f}, {x[1]:.3f}); endpoint ({E[0]:.3f}, "
                                  f"{E[1]:.3f}), side {'ccw' if s > 0 else 'cw'}"))
         self.decisions += 1
+        rep = self._repeats(x, H, s)
+        if rep is not None:
+            events.append(("loop", x, rep))
+            return Decision(0.0, 0.0, status=FAILED, events=tuple(events), mode="loop", reason=f"loop: {rep}")
+        self.hits.append((x, H, s, self.odometer, len(self.closed)))
         self.side = s
         self.track = E
+        self.edge = None
         self.gate = None
         self.state = "passing"
         dec = self._pass(obs, sc, events, beam)
@@ -348,11 +369,36 @@ class MBug(VehiclePlanner):
             return Decision(v, w, events=tuple(events), mode="motion-to-goal", aim=obs.goal)
         return dec
 
+    def _repeats(self, x: Point, H: Point, s: int) -> str | None:
+        """Is this decision one taken before? M-Bug's state at a hit is where the robot is, the
+        obstacle met at H_i on its line to T, the side chosen and the gaps it knows closed - nothing
+        else is kept. A hit taken within ``repeat_dist`` of where an earlier one was taken, with H_i
+        within ``repeat_dist`` of that H_j, on the same side, no gap found closed since and after
+        driving at least ``repeat_lap`` since, starts the same decisions again: the run is a loop of
+        decisions (the robot would repeat them), and ends ``failed`` ("loop") at once - one period
+        after the loop began."""
+        for j, (xj, Hj, sj, odo, nclosed) in enumerate(self.hits):
+            if (sj == s and nclosed == len(self.closed) and dist(x, xj) <= self.repeat_dist
+                    and dist(H, Hj) <= self.repeat_dist and self.odometer - odo >= self.repeat_lap):
+                k = len(self.hits) + 1
+                return (f"hit point H_{k} repeats H_{j + 1} ({Hj[0]:.2f}, {Hj[1]:.2f}), taken from the same "
+                        f"place on the same side {self.odometer - odo:.1f} m before: M-Bug's decisions repeat")
+        return None
+
+    def _remember_closed(self) -> None:
+        """The side has closed at the narrow opening last seen beyond its endpoint: remember that gap as
+        closed (its middle and its near side), so that no later walk takes it as a way out again."""
+        if self.edge is not None:
+            (ex, ey), (yx, yy) = self.edge
+            self.closed = np.vstack([self.closed, [[0.5 * (ex + yx), 0.5 * (ey + yy), ex, ey]]])
+            self.edge = None
+
     def _leave(self, x: Point, events: list, note: str) -> None:
         events.append(("leave", x, note))
         self.start = x
         self.state = "motion-to-goal"
         self.track = None
+        self.edge = None
         self.gate = None
         self.n_lines += 1
 
@@ -373,6 +419,7 @@ class MBug(VehiclePlanner):
         s = self.side
         e, yb, yd, _ = self._walk(sc, beam, s)
         if e < 0:  # the chosen side has closed: the conditions changed, take the other side
+            self._remember_closed()
             e, yb, yd, _ = self._walk(sc, beam, -s)
             if e < 0:
                 if sc.runs(self.g)[3]:  # one run closes the whole scan: no way out anywhere
@@ -407,6 +454,7 @@ class MBug(VehiclePlanner):
                 return self._drive_pass(obs, sc, events, beam, s, label)
         self.jumps = 0
         self.track = E
+        self.edge = (E, (float(sc.px[yb]), float(sc.py[yb]))) if yb >= 0 and yd < 2.0 * self.offset else None
         if gate:
             # the endpoint is one side of a gap the disk fits through but cannot pass at the offset
             Y = (float(sc.px[yb]), float(sc.py[yb]))
@@ -485,7 +533,7 @@ class MBug(VehiclePlanner):
             self.gate_since = (x, obs.t)
         f, bi = sc.free(math.atan2(n[1], n[0]), self.r + 0.02, max(0.0, dist(M, B) - along))
         if (bi >= 0 and f < 0.1 and along < 0.0) or obs.t - self.gate_since[1] > self.gap_time:
-            self.closed = np.vstack([self.closed, [M]])
+            self.closed = np.vstack([self.closed, [[M[0], M[1], self.track[0], self.track[1]]]])
             self.gate_since = None
             self.gate = None
             self.state = "passing"
