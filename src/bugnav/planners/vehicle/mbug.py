@@ -265,6 +265,7 @@ class MBug(VehiclePlanner):
         self.closed = np.zeros((0, 4))
         self.edge: tuple[Point, Point] | None = None  # this side's endpoint and the return beyond it
         self.gate_since: tuple[Point, float] | None = None  # (where, when) the robot last moved in a gap
+        self.pass_since: tuple[Point, float] | None = None  # ... and while passing
         self.g = self.gap  # the gap of this step's walks: ``gap + 0.02`` to decide, ``gap`` to keep to it
         self.odometer = 0.0  # distance driven so far (from the odometry poses), m
         self.last: Point | None = None
@@ -417,9 +418,17 @@ class MBug(VehiclePlanner):
                     self._leave(x, events, "new M-line start")
                     return None
         s = self.side
-        e, yb, yd, _ = self._walk(sc, beam, s)
+        # no headway on this side for ``gap_time`` (the guard stops the robot: a dead end, a pocket
+        # taken for a gap): the side has closed, as when the walk finds it closed
+        if self.pass_since is None or dist(x, self.pass_since[0]) > 0.05:
+            self.pass_since = (x, obs.t)
+        stuck = obs.t - self.pass_since[1] > self.gap_time
+        e, yb, yd, _ = (-1, -1, math.inf, None) if stuck else self._walk(sc, beam, s)
         if e < 0:  # the chosen side has closed: the conditions changed, take the other side
+            if stuck and self.edge is None and self.track is not None:
+                self.edge = (self.track, self.track)
             self._remember_closed()
+            self.pass_since = None
             e, yb, yd, _ = self._walk(sc, beam, -s)
             if e < 0:
                 if sc.runs(self.g)[3]:  # one run closes the whole scan: no way out anywhere
@@ -429,8 +438,8 @@ class MBug(VehiclePlanner):
                 return self._drive_pass(obs, sc, events, beam, s, None)
             s = self.side = -s
             self.decisions += 1
-            events.append(("switch", x, f"the {'cw' if s > 0 else 'ccw'} side closed; "
-                                        f"now {'ccw' if s > 0 else 'cw'}"))
+            events.append(("switch", x, f"the {'cw' if s > 0 else 'ccw'} side closed"
+                                        f"{' (no headway)' if stuck else ''}; now {'ccw' if s > 0 else 'cw'}"))
         # step 3: the line to T is clear of this obstacle -> leave point, new M-line
         dT = obs.goal_distance()
         f, bi = sc.free(obs.goal_bearing(), self.hw_leave, dT)
