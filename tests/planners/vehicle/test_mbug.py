@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 import shapely
 from shapely.geometry import LineString, Point
@@ -282,3 +283,87 @@ def test_a_loop_still_ends_as_a_loop():
 
     r = run(enclosure(start_inside=False), "mbug", seed=0)
     assert r.outcome == "failed" and r.reason.startswith("loop"), r.reason
+
+
+# --- gaps found closed are remembered; repeated decisions end as loops ---------------------------------
+def _wall_scan(gap_lo: float = 0.1, gap_hi: float = 0.8, n: int = 360):
+    """An exact 360-beam scan from the origin (heading 0) of a wall at x = 2 (0.2 thick, y from -3 to
+    3) with a gap from ``gap_lo`` to ``gap_hi`` (shapely ray casting), as M-Bug's Scan."""
+    from shapely.geometry import box
+
+    from bugnav.planners.vehicle.planner import Scan
+    from bugnav.sensing.observation import SensorData
+
+    wall = box(2.0, -3.0, 2.2, gap_lo).union(box(2.0, gap_hi, 2.2, 3.0))
+    ang = np.linspace(-math.pi, math.pi, n, endpoint=False)
+    ranges = np.full(n, np.inf)
+    for k, a in enumerate(ang):
+        hit = LineString([(0, 0), (8 * math.cos(a), 8 * math.sin(a))]).intersection(wall)
+        if not hit.is_empty:
+            ranges[k] = Point(0, 0).distance(hit)
+    obs = SensorData.make(0.0, (0.0, 0.0, 0.0), (0.0, 0.0), ang, ranges, 8.0, True, (6.0, 0.0))
+    return obs, Scan(obs), int(np.argmin(np.abs(ang)))
+
+
+def _mbug():
+    from bugnav.planners.vehicle.mbug import MBug
+    from bugnav.planners.vehicle.planner import VehicleInfo
+
+    p = MBug()
+    p.reset(VehicleInfo())
+    p.far = 8.0
+    return p
+
+
+def test_a_gap_found_closed_is_no_way_out_for_later_walks():
+    """The walk ccw from the wall at (2, 0) ends at the gap's lower side (2, 0.1): the 0.7 m gap is a
+    way out. Once the robot has found it closed (a row of ``closed``: its middle and its near corner),
+    the walk goes on across it to the wall's upper end (2, 3), from every view of the gap."""
+    import numpy as np
+
+    p = _mbug()
+    obs, sc, b0 = _wall_scan()
+    e, yb, yd, _ = p._walk(sc, b0, 1)
+    assert abs(sc.px[e] - 2.0) < 0.01 and abs(sc.py[e] - 0.1) < 0.05
+    assert 0.69 < yd < 0.75 and sc.py[yb] > 0.79  # the return beyond it: the gap's upper side
+    p.closed = np.array([[2.0, 0.45, 2.0, 0.1]])
+    e2 = p._walk(sc, b0, 1)[0]
+    assert sc.py[e2] > 2.9  # the wall's upper end: the gap is part of the obstacle now
+    # only by its middle (a far view shifts the far side's returns: the near corner is 0.3 m off), or
+    # only by its near corner (the middle seen 0.35 m off): still closed
+    for row in ([2.0, 0.6, 5.0, 5.0], [2.0, 0.8, 2.05, 0.1]):
+        p.closed = np.array([row])
+        assert sc.py[p._walk(sc, b0, 1)[0]] > 2.9, row
+    # a closed gap elsewhere changes nothing
+    p.closed = np.array([[2.0, -1.5, 2.0, -1.5]])
+    assert p._walk(sc, b0, 1)[0] == e
+
+
+def test_a_decision_repeated_from_the_same_place_is_a_loop_and_only_then():
+    p = _mbug()
+    p.hits = [((0.0, 0.0), (2.0, 0.0), 1, 0.0, 0)]  # H_1 at (2, 0) from (0, 0), ccw, at 0 m, no gap closed
+    p.odometer = 5.0
+    assert p._repeats((0.1, 0.1), (2.1, 0.2), 1).startswith("hit point H_2 repeats H_1 (2.00, 0.00)")
+    assert p._repeats((0.1, 0.1), (2.1, 0.2), -1) is None  # the other side: another decision
+    assert p._repeats((0.5, 0.0), (2.1, 0.2), 1) is None  # seen from elsewhere on the line (0.5 m on)
+    assert p._repeats((0.1, 0.1), (2.0, 0.4), 1) is None  # another hit point
+    p.odometer = 1.9
+    assert p._repeats((0.1, 0.1), (2.1, 0.2), 1) is None  # not yet a lap: dithering, not a loop
+    p.odometer = 5.0
+    p.closed = np.zeros((1, 4))
+    assert p._repeats((0.1, 0.1), (2.1, 0.2), 1) is None  # a gap found closed since: conditions changed
+
+
+def test_a_pocket_taken_for_a_gap_is_left_again():
+    """``vehicle-comb-s0-083``: the robot drove into the slot between two teeth (it looked like a gap)
+    and stalled there - the guard stops it, passing the tooth's tip. No headway for ``gap_time``
+    while passing now closes that side: it turns back and reaches T, on the copies too."""
+    from bugnav.scenes.vehicle_families import draw
+
+    sc = draw("comb", np.random.default_rng([0, 83]), "vehicle-comb-s0-083")
+    copies = [sc, transformed(sc, lambda p: (p[0], 10 - p[1]), "mirror"), transformed(sc, rotation(1.1), "rot")]
+    for k, c in enumerate(copies):
+        for seed in ((83, 0, 1) if k == 0 else (0, 1)):
+            r = run(c, "mbug", seed=seed)
+            assert r.outcome == "reached", (c.name, seed, r.reason)
+            assert path_clearance(c, r.path) >= 0.25
