@@ -8,9 +8,11 @@ run's reason: ``stalled``, ``loop``, ``timeout``, ``collided``, ``sleep`` for M-
 way out"), then the first failing scenes of each (family, planner) to reproduce.
 
     .venv/bin/python benchmarks/check_vehicle_families.py [--count N] [--planners mbug,vfh,...]
-        [--families convex,u,...] [--seed S] [--workers W]
+        [--families convex,u,...] [--seed S] [--workers W] [--copy mirror|rot90|rot180]
 
-Defaults: N = 300 per family, planner mbug, seed 0, 2 worker processes.
+Defaults: N = 300 per family, planner mbug, seed 0, 2 worker processes. ``--copy`` runs every scene
+mirrored (x -> 10 - x) or turned by 90 or 180 degrees about the room's centre instead (the same
+room, the same obstacles seen the other way round; names get ``-mirror`` etc.).
 """
 
 from __future__ import annotations
@@ -41,11 +43,30 @@ def reason_word(r) -> str:
     return r.outcome
 
 
-def _check(job: list[tuple[str, int, int, tuple[str, ...]]]) -> tuple[Counter, list[str]]:
+COPIES = {
+    "none": None,
+    "mirror": lambda p: (10.0 - p[0], p[1]),
+    "rot90": lambda p: (10.0 - p[1], p[0]),
+    "rot180": lambda p: (10.0 - p[0], 10.0 - p[1]),
+}
+
+
+def copy_scene(sc, copy: str):
+    """The scene mirrored or turned about the 10 x 10 m room's centre (``COPIES``)."""
+    from bugnav.world.scene import Obstacle, Scene
+
+    fn = COPIES[copy]
+    if fn is None:
+        return sc
+    obs = [Obstacle.of([fn(p) for p in o.shell], [[fn(p) for p in h] for h in o.holes]) for o in sc.obstacles]
+    return Scene(fn(sc.start), fn(sc.goal), obs, name=f"{sc.name}-{copy}", meta=sc.meta)
+
+
+def _check(job: list[tuple[str, int, int, tuple[str, ...], str]]) -> tuple[Counter, list[str]]:
     c: Counter = Counter()
     notes: list[str] = []
-    for kind, seed, i, planners in job:
-        sc = _scene(kind, seed, i)
+    for kind, seed, i, planners, copy in job:
+        sc = copy_scene(_scene(kind, seed, i), copy)
         for p in planners:
             r = bugnav.run(sc, p, seed=i)
             w = reason_word(r)
@@ -72,10 +93,11 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--show", type=int, default=5, help="failing scenes listed per family and planner")
+    ap.add_argument("--copy", default="none", choices=sorted(COPIES), help="run mirrored or turned copies")
     a = ap.parse_args(argv)
     planners = tuple(p for p in a.planners.split(",") if p)
     kinds = [k for k in a.families.split(",") if k]
-    jobs = [(k, a.seed, i, planners) for k in kinds for i in range(a.count)]
+    jobs = [(k, a.seed, i, planners, a.copy) for k in kinds for i in range(a.count)]
     parts = max(1, 4 * a.workers)
     total, notes, wall = parallel_counts(_check, jobs, parts, a.workers)
     words = sorted({key[2] for key in total} - {"runs", "reached"})
