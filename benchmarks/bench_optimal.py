@@ -202,9 +202,13 @@ _FULL_OK = ("arena.map", "maze-100-1.map", "16room_000.map", "den009d.map")
 
 
 def bench_maps(names: list[str], n_queries: int, runs: int, full: bool, check: int) -> None:
-    from bugnav.bench.suites import bugnav_data_dir
+    from bugnav.bench.suites import DataNotFound, bugnav_data_dir
 
-    folder = bugnav_data_dir() / "movingai"
+    try:
+        folder = bugnav_data_dir() / "movingai"
+    except DataNotFound as exc:
+        print(f"\nMovingAI maps: skipped ({exc})")
+        return
     if not folder.is_dir():
         print(f"\nMovingAI maps: skipped ({folder} not found)")
         return

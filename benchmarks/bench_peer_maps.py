@@ -120,9 +120,13 @@ def main() -> None:
     except ImportError:
         print("extremitypathfinder not installed (pip install -e '.[test]'): nothing to compare")
         return
-    from bugnav.bench.suites import bugnav_data_dir
+    from bugnav.bench.suites import DataNotFound, bugnav_data_dir
 
-    folder = bugnav_data_dir() / "movingai"
+    try:
+        folder = bugnav_data_dir() / "movingai"
+    except DataNotFound as exc:
+        print(f"MovingAI maps: skipped ({exc})")
+        return
     if not folder.is_dir():
         print(f"MovingAI maps: skipped ({folder} not found)")
         return
