@@ -203,6 +203,8 @@ def main() -> None:
             print(table(["map", "obstacles", "vertices", "World", "validation", "reachability",
                          "validation + reachability", "metrics", "prepare()", "first validation"], rows))
             print()
+        else:
+            print("Preparing MovingAI maps: skipped (no shared data folder with movingai/ found; see BUGNAV_DATA)\n")
     if "fields" in only:
         print("Median wall time of one run (run() incl. World preparation and bounds), 7 runs:")
         print(table(["edges"] + PLANNERS, field_rows()))
