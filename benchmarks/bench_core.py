@@ -19,12 +19,11 @@ import statistics
 import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
-from pathlib import Path
 
 sys.path.insert(0, os.path.dirname(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 
-from common import median_time, occupancy_grid, polygon_field, rectangle_field, table  # noqa: E402
+from common import data_dir, median_time, occupancy_grid, polygon_field, rectangle_field, table  # noqa: E402
 from peers import have_rtb, rtb_bug2  # noqa: E402
 
 import bugnav  # noqa: E402
@@ -108,11 +107,6 @@ def edge_rows(repeat: int) -> list[list]:
                      f"{statistics.median(loops) * 1e3:.2f}", f"{statistics.median(every) * 1e3:.2f}",
                      f"{t_prep * 1e3:.1f}"])
     return rows
-
-
-def data_dir() -> Path:
-    env = os.environ.get("BUGNAV_DATA")
-    return Path(env) if env else Path(__file__).resolve().parents[1].parent / "shared" / "data"
 
 
 def map_rows(repeat: int = 3) -> list[list]:

@@ -12,22 +12,16 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from pathlib import Path
 
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
 
-from common import median_time, table  # noqa: E402
+from common import data_dir, median_time, table  # noqa: E402
 
 from bugnav.io import movingai, rosmap  # noqa: E402
 from bugnav.io.grid import grid_to_obstacles  # noqa: E402
 from bugnav.scenes.generators import GENERATORS, generate  # noqa: E402
-
-
-def data_dir() -> Path:
-    env = os.environ.get("BUGNAV_DATA")
-    return Path(env) if env else Path(__file__).resolve().parents[1].parent / "shared" / "data"
 
 
 def import_rows(repeat: int) -> list[list]:

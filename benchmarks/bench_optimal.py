@@ -39,6 +39,9 @@ from shapely.geometry import MultiPoint, Point
 from bugnav.optimal import prepare_shortest_paths, shortest_path
 from bugnav.world.scene import Obstacle, Scene
 
+sys.path.insert(0, os.path.dirname(__file__))
+from common import data_dir  # noqa: E402
+
 
 def random_convex_scene(n: int, seed: int, circles: bool = False) -> Scene:
     """n disjoint random convex hulls (or, with ``circles``, 32-gon circles of radius 1-4)."""
@@ -202,13 +205,7 @@ _FULL_OK = ("arena.map", "maze-100-1.map", "16room_000.map", "den009d.map")
 
 
 def bench_maps(names: list[str], n_queries: int, runs: int, full: bool, check: int) -> None:
-    from bugnav.bench.suites import DataNotFound, bugnav_data_dir
-
-    try:
-        folder = bugnav_data_dir() / "movingai"
-    except DataNotFound as exc:
-        print(f"\nMovingAI maps: skipped ({exc})")
-        return
+    folder = data_dir() / "movingai"
     if not folder.is_dir():
         print(f"\nMovingAI maps: skipped ({folder} not found)")
         return

@@ -26,6 +26,9 @@ import sys
 import textwrap
 import time
 
+sys.path.insert(0, os.path.dirname(__file__))
+from common import data_dir  # noqa: E402
+
 _COMMON = textwrap.dedent("""
     import json, sys, time
     from bugnav.io.movingai import load_movingai
@@ -120,13 +123,7 @@ def main() -> None:
     except ImportError:
         print("extremitypathfinder not installed (pip install -e '.[test]'): nothing to compare")
         return
-    from bugnav.bench.suites import DataNotFound, bugnav_data_dir
-
-    try:
-        folder = bugnav_data_dir() / "movingai"
-    except DataNotFound as exc:
-        print(f"MovingAI maps: skipped ({exc})")
-        return
+    folder = data_dir() / "movingai"
     if not folder.is_dir():
         print(f"MovingAI maps: skipped ({folder} not found)")
         return

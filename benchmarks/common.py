@@ -6,10 +6,20 @@ import math
 import statistics
 import time
 from collections import Counter
+from pathlib import Path
 
 import numpy as np
 
 from bugnav.world.scene import Obstacle, Scene
+
+
+def data_dir() -> Path:
+    """The shared data folder as bugnav finds it (``$BUGNAV_DATA``, else ``../shared/data`` beside the
+    checkout); a path that may not exist: the benchmarks skip the maps they do not find."""
+    from bugnav.bench.suites import find_data_dir
+
+    d, _ = find_data_dir()
+    return d if d is not None else Path(__file__).resolve().parents[1].parent / "shared" / "data"
 
 
 def median_time(fn, repeat: int = 7, warmup: int = 1) -> float:

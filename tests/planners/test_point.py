@@ -493,13 +493,9 @@ def check_adversarial_run(scene, planner, direction, truth):
     assert not path_enters_obstacle(scene, r.path, depth), (planner, direction)
 
 
-@settings(max_examples=150, deadline=None, derandomize=True,
-          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
-@given(adversarial_scenes())
-def test_complete_point_planners_on_adversarial_scenes(scene):
-    """Hooks and pockets by S or T, S or T in small holes, combs, zigzags, cups; mirrored, rotated,
-    scaled and shifted (tests/adversarial.py): every complete point planner of the registry, both
-    local directions, holds the verdict, a free path and its bound."""
+def _check_valid_scene_all_complete(scene) -> bool:
+    """A drawn scene that validates: every complete point planner, both local directions, holds the
+    verdict, a free path and its bound (check_adversarial_run). Returns the ground truth."""
     from bugnav.world.validate import validate_scene
 
     assume(scene is not None)
@@ -511,6 +507,17 @@ def test_complete_point_planners_on_adversarial_scenes(scene):
     for planner in COMPLETE_POINT:
         for direction in ("left", "right"):
             check_adversarial_run(scene, planner, direction, truth)
+    return truth
+
+
+@settings(max_examples=150, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(adversarial_scenes())
+def test_complete_point_planners_on_adversarial_scenes(scene):
+    """Hooks and pockets by S or T, S or T in small holes, combs, zigzags, cups; mirrored, rotated,
+    scaled and shifted (tests/adversarial.py): every complete point planner of the registry, both
+    local directions, holds the verdict, a free path and its bound."""
+    _check_valid_scene_all_complete(scene)
 
 
 def _extent(scene) -> float:
@@ -528,17 +535,7 @@ def test_every_point_planner_on_degenerate_scenes(scene):
     inside; exact quarter turns and mirrors, scaled, shifted to 1e6 (tests/adversarial.py). Every
     complete planner, both directions, with R = inf, a tenth of the scene and (TangentBug) 0: the
     verdict, a free path, its bound; every heuristic one: a sound verdict or a reason, never the cap."""
-    from bugnav.world.validate import validate_scene
-
-    assume(scene is not None)
-    try:
-        validate_scene(scene)
-    except bugnav.SceneError:
-        assume(False)
-    truth = bugnav.reachable(scene)
-    for planner in COMPLETE_POINT:
-        for direction in ("left", "right"):
-            check_adversarial_run(scene, planner, direction, truth)
+    truth = _check_valid_scene_all_complete(scene)
     R = 0.1 * _extent(scene)
     for planner, direction, r0 in COMPLETE_CASES + HEURISTIC_CASES:
         if r0 is None or math.isinf(r0):

@@ -125,6 +125,7 @@ from bugnav.geometry.tolerance import Tolerance  # noqa: E402
 from bugnav.world.scene import Obstacle  # noqa: E402
 from tests.scene_variants import transformed, variant_scenes  # noqa: E402
 from tests.strategies import random_hard_scene, random_scene  # noqa: E402
+from tests.world.test_validate_sweep import rings_and_contacts_ok  # noqa: E402
 
 
 def _verdict(scene, monkeypatch, grid: bool) -> str:
@@ -138,15 +139,6 @@ def _verdict(scene, monkeypatch, grid: bool) -> str:
             return str(exc)
 
 
-def _exact_rules_2_3(scene) -> bool:
-    tol = Tolerance.for_points(scene.points())
-    r = V._Rings.of(scene, tol)
-    try:
-        V._check_rings(r, tol)
-        V._check_proximity(r, tol)
-    except V._Problem:
-        return False
-    return True
 
 
 def _check_grid(scene, monkeypatch) -> bool:
@@ -154,7 +146,7 @@ def _check_grid(scene, monkeypatch) -> bool:
     r = V._Rings.of(scene, tol)
     cert = not V._suspicious_rings(r, tol, simple=False).any() and V.grid_certifies(r, tol)
     if cert:
-        assert _exact_rules_2_3(scene), f"the grid certified a bad scene: {scene.name}"
+        assert rings_and_contacts_ok(scene), f"the grid certified a bad scene: {scene.name}"
     assert _verdict(scene, monkeypatch, True) == _verdict(scene, monkeypatch, False), scene.name
     return bool(cert)
 
