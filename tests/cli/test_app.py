@@ -388,3 +388,108 @@ def test_a_full_disk_leaves_an_existing_output_file_intact(tmp_path, monkeypatch
     assert r.output.strip().splitlines()[-1] == f"error: {f}: No space left on device"
     assert f.read_bytes() == b"earlier output\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == [name]
+
+
+@pytest.mark.parametrize("args, name", [
+    (["animate", "block", "-p", "bug2", "--max-frames", "3", "--no-progress", "-o", "{f}"], "a.gif"),
+])
+def test_a_full_disk_leaves_an_earlier_video_intact(tmp_path, monkeypatch, args, name):
+    """`bugnav animate -o a.gif` on a full disk wrote into a.gif itself: an earlier video was left as an
+    empty file and the line did not name it (`error: No space left on device`)."""
+    test_a_full_disk_leaves_an_existing_output_file_intact(tmp_path, monkeypatch, args, name)
+
+
+def _fsync_fails_for(monkeypatch, suffix):
+    """os.fsync raises ENOSPC for the files whose name ends in ``suffix`` (as a full disk would)."""
+    import os
+
+    real = os.fsync
+
+    def fsync(fd):
+        if os.readlink(f"/proc/self/fd/{fd}").endswith(suffix):
+            raise OSError(28, "No space left on device")
+        return real(fd)
+
+    monkeypatch.setattr(os, "fsync", fsync)
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc/self/fd"), reason="needs /proc/self/fd")
+@pytest.mark.parametrize("args, earlier, failing", [
+    (["demo", "-p", "bug2", "-o", "{out}"], ["block.png", "index.html"], ".png"),
+    (["demo", "-p", "bug2", "-o", "{out}"], ["block.png", "index.html", "block.html"], ".html"),
+    (["report", "{results}", "--no-charts", "-o", "{out}"], ["index.md", "index.html", "builtin.md"], ".html"),
+    (["report", "{results}", "--no-charts", "-o", "{out}"], ["index.md", "index.html", "builtin.md"], ".md"),
+    (["experiment", "mbug", "-e", "5", "-p", "M-Bug", "--no-figures", "-q", "-o", "{out}"],
+     ["results.json", "table.md"], ".md"),
+])
+def test_a_full_disk_leaves_an_earlier_output_folder_intact(tmp_path, monkeypatch, args, earlier, failing):
+    """The folder commands wrote their files in place: on a full disk (or a kill) an earlier report,
+    demo or experiment was left with empty or cut files, and the line named no file. Now every file is
+    written into a staging folder and moved into place only when all are on disk."""
+    results = tmp_path / "r.jsonl"
+    if "report" in args:
+        assert _invoke("bench", "builtin", "-p", "bug2", "-j", "1", "--no-progress", "-o", results).exit_code == 0
+    out = tmp_path / "out"
+    out.mkdir()
+    for name in earlier:
+        (out / name).write_bytes(b"earlier " + name.encode())
+    _fsync_fails_for(monkeypatch, failing)
+    r = _invoke(*[a.format(out=out, results=results) for a in args])
+    monkeypatch.undo()
+    assert r.exit_code == 2, r.output
+    line = r.stderr.strip().splitlines()[-1]
+    assert line.startswith(f"error: {out}{os.sep}") and line.endswith(f"{failing}: No space left on device"), line
+    assert "staging" not in line
+    for name in earlier:  # the files of the kind that failed are as they were (others may be new, whole)
+        if name.endswith(failing):
+            assert (out / name).read_bytes() == b"earlier " + name.encode(), name
+    left = sorted(p.name for p in out.rglob("*"))
+    assert set(earlier) <= set(left) and not [n for n in left if n.startswith(".")], left
+
+
+def test_a_killed_animation_leaves_the_earlier_video_intact(tmp_path):
+    """SIGKILL while the frames are written: the video written before is untouched (the old code had
+    already truncated it: the GIF is streamed frame by frame)."""
+    import signal
+    import time
+
+    target = tmp_path / "run.gif"
+    target.write_bytes(b"GIF89a earlier video")
+    p = subprocess.Popen([sys.executable, "-c", "from bugnav.cli import main; main()", "animate", "spiral", "-p",
+                          "bug2", "--max-frames", "400", "--progress", "-o", str(target)],
+                         stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True, cwd=tmp_path)
+    try:
+        deadline = time.monotonic() + 120
+        for line in p.stderr:  # not a terminal: one line per phase
+            if "rendering" in line or time.monotonic() > deadline:
+                break
+        time.sleep(0.5)  # some frames are written
+        assert p.poll() is None, "the animation ended before it could be killed"
+        p.send_signal(signal.SIGKILL)
+        p.wait(30)
+    finally:
+        if p.poll() is None:
+            p.kill()
+    assert target.read_bytes() == b"GIF89a earlier video"
+
+
+@pytest.mark.parametrize("args, words", [
+    (["animate", "block", "-p", "bug2", "--no-progress", "--fps", "1e9", "-o", "{tmp}/a.gif"],
+     ["1e+10 frames", "more than 100000"]),
+    (["animate", "block", "-p", "bug2", "--no-progress", "--duration", "1e9", "-o", "{tmp}/a.gif"],
+     ["frames", "more than 100000"]),
+    (["animate", "block", "-p", "bug2", "--no-progress", "--speed", "1e-300", "-o", "{tmp}/a.gif"],
+     ["frames", "more than 100000"]),
+    (["experiment", "mbug", "--seed", "-1", "-o", "{tmp}/e"], ["--seed must be >= 0, got -1"]),
+    (["view", "mbug_env5", "-p", "mbug", "--seed", "-1", "-o", "{tmp}/v.html"], ["--seed must be >= 0, got -1"]),
+    (["bench", "builtin", "-p", "mbug", "--seed", "-1", "-o", "{tmp}/r.jsonl"], ["--seed must be >= 0, got -1"]),
+    (["bench", "builtin", "-p", "bug2", "--chunk", "0", "--dry-run", "-o", "{tmp}/r.jsonl"], ["--chunk 0", ">= 1"]),
+    (["generate", "maze", "-o", "{tmp}/f/g"], ["--out {tmp}/f/g: cannot create it: {tmp}/f is a file"]),
+])
+def test_hostile_numbers_and_paths_are_one_line(tmp_path, args, words):
+    """Found in the newcomer/adversary review: --fps 1e9 (numpy asked for 75 GiB: a traceback), a
+    negative --seed (`error: expected non-negative integer`, no option named), --chunk 0 accepted by
+    --dry-run, and a folder error naming `<out>/x`, a path that the user never gave."""
+    (tmp_path / "f").write_text("a file")
+    _one_error_line(_invoke(*[a.format(tmp=tmp_path) for a in args]), *[w.format(tmp=tmp_path) for w in words])
+    assert not (tmp_path / "a.gif").exists()

@@ -33,3 +33,9 @@ def test_fifo_directory_missing_and_too_big_are_one_line_each(tmp_path):
     with pytest.raises(SceneError, match=r"larger than the limit of 1000 bytes; raise it") as e:
         read_regular(big, "scene file", max_bytes=1000, limit_hint="raise it")
     assert "\n" not in str(e.value)
+
+
+def test_a_nul_in_the_path_is_one_line_naming_it():
+    """os.open raises a bare ValueError ('embedded null byte'), which named neither file nor reason."""
+    with pytest.raises(SceneError, match=r"^'a\\x00b.map': a path cannot contain a NUL character$"):
+        read_regular("a\0b.map", "MovingAI file")

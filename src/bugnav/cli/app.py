@@ -414,6 +414,81 @@ def atomic_output(path: str | os.PathLike[str]):
         raise
 
 
+class StagedFolder:
+    """What :func:`staged_folder` yields: ``path``, the staging folder to write into, and
+    :meth:`final`, where a path written there ends up."""
+
+    def __init__(self, out: Path, path: Path):
+        self.out, self.path = out, path
+
+    def final(self, p: str | os.PathLike[str]) -> Path:
+        """The place in ``out`` of ``p`` (a path in the staging folder; any other path is returned as is)."""
+        p = Path(p)
+        try:
+            return self.out / p.relative_to(self.path)
+        except ValueError:
+            return p
+
+    def text(self, s: str) -> str:
+        """``s`` (a message) with the staging folder's path replaced by ``out``."""
+        return s.replace(str(self.path), str(self.out))
+
+
+@contextlib.contextmanager
+def staged_folder(out: str | os.PathLike[str]):
+    """Write a command's output folder so that every file in it stays whole: the command writes into a
+    hidden staging folder inside ``out`` (yielded as a :class:`StagedFolder`); when the block ends, each
+    file is flushed to disk and then moved over its place in ``out`` (``os.replace``, through a symlink
+    as :func:`atomic_output` does). A failure (a full disk, ...) removes the staging folder and leaves the
+    files ``out`` held before exactly as they were, and is one line naming the file; a kill leaves them
+    whole too (with a hidden ``.bugnav-staging-*`` folder, which a later run does not read)."""
+    import shutil
+    import stat
+    import tempfile
+
+    out = Path(out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        stage = StagedFolder(out, Path(tempfile.mkdtemp(prefix=".bugnav-staging-", dir=out)))
+    except OSError as exc:
+        raise BugnavError(f"{out}: cannot write there ({exc.strerror or exc})") from None
+    try:
+        try:
+            yield stage
+            files = sorted(p for p in stage.path.rglob("*") if p.is_file())
+            for f in files:
+                dest = stage.final(f)
+                why = _not_regular(dest)
+                if why is not None:
+                    raise BugnavError(f"{dest}: is {why}, not a regular file (bugnav writes its output only to "
+                                      f"regular files)")
+                try:
+                    fd = os.open(f, os.O_RDONLY)
+                    try:
+                        os.fsync(fd)
+                    finally:
+                        os.close(fd)
+                except OSError as exc:
+                    raise BugnavError(f"{dest}: {exc.strerror or exc}") from None
+            for f in files:
+                dest = stage.final(f)
+                try:
+                    dest.parent.mkdir(parents=True, exist_ok=True)
+                    real = Path(os.path.realpath(dest))
+                    with contextlib.suppress(OSError):
+                        os.chmod(f, stat.S_IMODE(os.stat(real).st_mode))
+                    os.replace(f, real)
+                except OSError as exc:
+                    raise BugnavError(f"{dest}: {exc.strerror or exc}") from None
+        except OSError as exc:
+            where = stage.final(exc.filename) if exc.filename is not None else out
+            raise BugnavError(f"{where}: {exc.strerror or exc}") from None
+        except BugnavError as exc:
+            raise BugnavError(stage.text(str(exc))) from None
+    finally:
+        shutil.rmtree(stage.path, ignore_errors=True)
+
+
 def write_output(path: str | os.PathLike[str], text: str) -> None:
     """``text`` (UTF-8) to the file ``path``, atomically (:func:`atomic_output`)."""
     with atomic_output(path) as tmp:
@@ -471,21 +546,23 @@ def output_folder(path: str | os.PathLike[str], option: str = "--out") -> Path:
     p = Path(path)
     if p.exists() and not p.is_dir():
         raise BugnavError(f"{option} {p}: is a file; {option} takes a folder")
-    _make_parent(p / "x", option)
+    _make_parent(p / "x", option, shown=p)
     return p
 
 
-def _make_parent(p: Path, option: str) -> None:
+def _make_parent(p: Path, option: str, shown: Path | None = None) -> None:
+    """Create ``p``'s folder; errors name ``shown`` (default ``p``), the path the user gave."""
     folder = p.parent
+    shown = p if shown is None else shown
     for above in (folder, *folder.parents):
         if above.exists() or above.is_symlink():
             if not above.is_dir():
-                raise BugnavError(f"{option} {p}: cannot create it: {above} is a file, not a folder")
+                raise BugnavError(f"{option} {shown}: cannot create it: {above} is a file, not a folder")
             break
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise BugnavError(f"{option} {p}: cannot create the folder {folder} ({exc.strerror or exc})") from None
+        raise BugnavError(f"{option} {shown}: cannot create the folder {folder} ({exc.strerror or exc})") from None
 
 
 def progress_bar(console, *, transient: bool):

@@ -23,6 +23,7 @@ from bugnav.cli.app import (
     output_file,
     output_folder,
     progress_bar,
+    staged_folder,
 )
 from bugnav.errors import BugnavError, did_you_mean
 
@@ -124,6 +125,10 @@ def bench_cmd(
                 raise BugnavError(f"--jobs must be between 0 (one per core) and {MAX_JOBS}, got {jobs}")
             if dask_wait < 0:
                 raise BugnavError(f"--dask-wait must be >= 0, got {dask_wait:g}")
+            if seed < 0:  # numpy's default_rng: `expected non-negative integer` in every vehicle run
+                raise BugnavError(f"--seed must be >= 0, got {seed}")
+            if chunk is not None and chunk < 1:  # also with --dry-run
+                raise BugnavError(f"--chunk {chunk}: must be >= 1")
             if out.is_dir():
                 raise BugnavError(f"--out {out}: is a folder, not a results file")
             output_file(out, "--out")
@@ -410,21 +415,26 @@ def report_cmd(
         if not read_results(results).records:
             raise BugnavError(f"{results}: no valid result line: not a results file written by bugnav bench")
         output_folder(out)
-        try:
-            files = write_report(results, out, charts=charts, max_scene_bars=max_scene_bars)
-        except OSError as exc:
-            if exc.filename is not None or isinstance(exc, BrokenPipeError):
-                raise
-            # a write that failed mid-way (a full disk) does not name its file: name the folder
-            raise BugnavError(f"{out}: {exc.strerror or exc} (writing the report)") from None
-        for note in files.notes:
-            typer.echo(f"note: {note}", err=True)
-        typer.echo(f"wrote {files.index} ({len(files.suites)} suite page(s), {len(files.charts)} chart(s))")
-        if viewers:
-            from bugnav.cli.web import report_viewers
+        # every file of an earlier report stays whole, whatever happens (a full disk, a kill)
+        with staged_folder(out) as stage:
+            try:
+                files = write_report(results, stage.path, charts=charts, max_scene_bars=max_scene_bars)
+            except OSError as exc:
+                if exc.filename is not None or isinstance(exc, BrokenPipeError):
+                    raise
+                # a write that failed mid-way (a full disk) does not name its file: name the folder
+                raise BugnavError(f"{out}: {exc.strerror or exc} (writing the report)") from None
+            index = None
+            if viewers:
+                from bugnav.cli.web import report_viewers
 
-            index, _ = report_viewers(results, out)
-            typer.echo(f"wrote {index} (a viewer per scene in {out / 'viewers'})")
+                index, _ = report_viewers(results, stage.path)
+        for note in files.notes:
+            typer.echo(f"note: {stage.text(note)}", err=True)
+        typer.echo(f"wrote {stage.final(files.index)} ({len(files.suites)} suite page(s), "
+                   f"{len(files.charts)} chart(s))")
+        if index is not None:
+            typer.echo(f"wrote {stage.final(index)} (a viewer per scene in {out / 'viewers'})")
 
 
 SUITE_SYNTAX = """\

@@ -27,6 +27,7 @@ from bugnav.cli.app import (
     output_folder,
     print_table,
     progress_bar,
+    staged_folder,
     write_output,
 )
 from bugnav.errors import BugnavError
@@ -257,7 +258,8 @@ def demo_runs(out: str, planners: list[str] | None = None, direction: str | None
             from bugnav.viz.plot import plot_scene_comparison
 
             png = os.path.join(out, _safe_filename(sc.name) + ".png")
-            plot_scene_comparison(sc, results, out=png)
+            with atomic_output(png) as tmp:  # an earlier picture survives a full disk or a kill
+                plot_scene_comparison(sc, results, out=str(tmp))
             pngs.append(png)
     return rows, pngs
 
@@ -284,7 +286,8 @@ def demo_cmd(
         typer.echo("demo: writing the viewers", err=True)
         from bugnav.cli.web import demo_viewers
 
-        index = demo_viewers(out, rows)
+        with staged_folder(out) as stage:  # earlier viewers stay whole whatever happens
+            index = stage.final(demo_viewers(str(stage.path), rows))
         elapsed = time.perf_counter() - t0
         which = d or "each planner's default"
         print_table(f"bugnav demo ({which} direction)",
@@ -332,6 +335,7 @@ def animate_cmd(
             raise BugnavError("give --speed or --duration, not both (--duration sets the speed)")
         if max_frames is not None and max_frames < 2:
             raise BugnavError(f"--max-frames must be at least 2, not {max_frames}")
+        target = output_file(out, "--out", (".gif", ".mp4"))  # a folder, a device: before the run
         spec = planner_spec(planner)
         d = _check_direction(direction)
         sc = resolve(scene)
@@ -343,15 +347,16 @@ def animate_cmd(
             from bugnav.viz.animate import animate
 
             t0 = time.perf_counter()
-            anim = animate(sc, result, out=out, fps=fps, speed=speed, duration=duration, max_frames=max_frames,
-                           progress=display.frames)
+            with atomic_output(target) as tmp:  # an earlier video survives a full disk or a kill
+                anim = animate(sc, result, out=tmp, fps=fps, speed=speed, duration=duration,
+                               max_frames=max_frames, progress=display.frames)
+                size = os.path.getsize(tmp)
             elapsed = time.perf_counter() - t0
         finally:
             display.stop()
         for line in summary_lines(result)[:2]:
             typer.echo(line)
-        size = os.path.getsize(anim.out)
-        typer.echo(f"wrote {anim.out}: {anim.describe()}; {anim.width}x{anim.height}, {size / 1e6:.1f} MB, "
+        typer.echo(f"wrote {target}: {anim.describe()}; {anim.width}x{anim.height}, {size / 1e6:.1f} MB, "
                    f"rendered in {elapsed:.1f} s")
 
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import typer
 
-from bugnav.cli.app import app, cli_errors
+from bugnav.cli.app import app, cli_errors, staged_folder
 from bugnav.errors import BugnavError
 
 experiment_app = typer.Typer(help="Experiments from the papers, reproduced on bugnav's robots.",
@@ -46,16 +46,20 @@ def mbug_cmd(
         env_list = resolve_envs(envs)
         if runs < 1:
             raise BugnavError(f"--runs must be at least 1, got {runs}")
+        if seed < 0:
+            raise BugnavError(f"--seed must be >= 0, got {seed}")
         if out.exists() and not out.is_dir():  # before the runs, not after
             raise BugnavError(f"{out}: --out must be a folder, and this is a file")
         t0 = time.perf_counter()
         exp = run_experiment(envs=env_list, planners=names, seed=seed, runs=runs, dt=dt, direction=direction)
-        written = exp.write(out)
-        t_runs = time.perf_counter() - t0
-        if figures:
-            from bugnav.viz.experiment import write_figures
+        with staged_folder(out) as stage:  # the files of an earlier run stay whole whatever happens
+            written = exp.write(stage.path)
+            t_runs = time.perf_counter() - t0
+            if figures:
+                from bugnav.viz.experiment import write_figures
 
-            written += write_figures(exp, out)
+                written += write_figures(exp, stage.path)
+        written = [stage.final(p) for p in written]
         total = time.perf_counter() - t0
         if not quiet:
             typer.echo(exp.markdown())

@@ -63,6 +63,8 @@ def view_cmd(
         from bugnav.viz.viewer import html
 
         output_file(out, "--out", (".html", ".htm"))
+        if seed < 0:  # numpy's default_rng: `expected non-negative integer`
+            raise BugnavError(f"--seed must be >= 0, got {seed}")
         dirs = [choose("--direction", d, DIRECTIONS) for d in names(direction)] or ["left"]
         specs = [_spec(p) for p in names(planner)]  # unknown names fail before any run
         sc = resolve_scene(scene)

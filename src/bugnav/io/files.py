@@ -72,6 +72,8 @@ def open_regular(path: str | os.PathLike[str], what: str = "file", *, max_bytes:
     raise the size limit.
     """
     p = os.fspath(path)
+    if "\0" in p:  # os.open raises a bare ValueError on it
+        raise SceneError(f"{p!r}: a path cannot contain a NUL character")
     try:
         fd = os.open(p, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
     except FileNotFoundError:

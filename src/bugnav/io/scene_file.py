@@ -589,6 +589,8 @@ def map_scene_from_data(data: dict[str, Any], source: str, *, default_name: str 
     if not isinstance(mp, str) or not mp.strip():
         raise SceneError(f"{source}: map: expected the path of a map (a MovingAI .map or a map_server "
                          f".yaml), got {_kind(mp)}")
+    if "\0" in mp:  # os.path and open() raise a bare ValueError on it
+        raise SceneError(f"{source}: map: {mp!r}: a path cannot contain a NUL character")
     if not mp.strip().lower().endswith(".map"):
         from bugnav.io.rosmap import load_ros_scene
 

@@ -109,6 +109,8 @@ DEFAULT_MAX_SECONDS = 30.0
 """The default cap on the video's length, in seconds: a run that would last longer at its default speed
 (real time for a vehicle) is sped up to fit; an explicit ``speed`` or ``duration`` is not capped."""
 
+#: the most frames a video may have (an hour at 28 fps): more is an error, not an allocation failure
+MAX_FRAMES = 100_000
 POINT_DURATION = 10.0
 """A point run has no clock: by default its video lasts this many seconds at a constant path speed."""
 
@@ -222,7 +224,8 @@ def plan_frames(result: Result, fps: float = 10.0, duration: float | None = None
             if span / k > max_seconds * (1 + 1e-12):
                 k, capped = span / max_seconds, "default"
         # the number of frame intervals: the last frame may come early, at the run's end
-        n = max(1, math.ceil(span * fps / k * (1 - 1e-12)))
+        x = span * fps / k * (1 - 1e-12)
+        n = max(1, math.ceil(x)) if x < 1e15 else 10**15  # too many (refused below), and never inf
         if frames is not None:
             n = int(frames) - 1
         if max_frames is not None and n + 1 > max_frames:
@@ -231,6 +234,10 @@ def plan_frames(result: Result, fps: float = 10.0, duration: float | None = None
                 fps, fps_lowered = n / duration, True
             else:
                 k, capped = span * fps / n, "max_frames"
+    if n + 1 > MAX_FRAMES:  # before any allocation (--fps 1e9 asked numpy for 75 GiB)
+        many = f"{float(n + 1):.3g}" if n < 10**15 else "more than 1e+15"
+        raise ValueError(f"the video would have {many} frames, more than {MAX_FRAMES}: lower fps or duration, "
+                         f"raise speed, or set max_frames")
     q = np.minimum(np.arange(n + 1) * (k / fps), span)
     q[-1] = span
 
