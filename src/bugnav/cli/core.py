@@ -154,8 +154,9 @@ def run_cmd(
     """Run one planner on one scene and print a summary (or the Result as JSON).
 
     bound is the planner's proven worst-case path length on this scene (none for heuristic planners).
-    The JSON's universal_lower_bound (D + sum of the perimeters near T) is what SOME scene forces on ANY
-    Bug algorithm (Lumelsky & Stepanov): not a lower bound on this run - that is the optimal length."""
+    The JSON's universal_lower_bound (D + the perimeters of the obstacles within D of T) is what SOME
+    scene forces on ANY Bug algorithm (Lumelsky & Stepanov): not a lower bound on this run - that is the
+    optimal length."""
     with cli_errors():
         if "," in planner:
             raise BugnavError(f"--planner {planner!r}: bugnav run runs one planner; bugnav demo -p and "
@@ -235,7 +236,7 @@ VEHICLE_DEMO_PREFIX = "mbug_env"
 def demo_runs(out: str, planners: list[str] | None = None, direction: str | None = None, plots: bool = True,
               progress=None):
     """Every point planner on every built-in scene, and every vehicle planner on the M-Bug scenes
-    (``mbug_env1`` ... ``mbug_env5``); one comparison PNG per scene in ``out``. ``planners`` restricts
+    (``mbug_env1`` ... ``mbug_env5`` and ``mbug_env1_walls``); one comparison PNG per scene in ``out``. ``planners`` restricts
     the planners (point or vehicle).
 
     ``progress(k, n, scene_name)``, if given, is called before each scene's runs (k from 1).
