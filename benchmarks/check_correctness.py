@@ -130,8 +130,15 @@ def _check_adversarial(seeds: list[int]) -> tuple[Counter, list[str]]:
 
 
 def main() -> None:
-    n = int(sys.argv[1]) if len(sys.argv) > 1 else 1000
-    adversarial = len(sys.argv) > 2 and sys.argv[2] == "adversarial"
+    import argparse
+
+    ap = argparse.ArgumentParser(description="Random (or adversarial) scenes x every complete point planner.")
+    ap.add_argument("n", nargs="?", type=int, default=1000, help="number of scenes (default 1000)")
+    ap.add_argument("family", nargs="?", choices=["random", "adversarial"], default="random")
+    args = ap.parse_args()
+    if args.n < 1:  # 0 or -3 printed an empty table and exit 0, as if all was well
+        ap.error(f"n must be >= 1, got {args.n}")
+    n, adversarial = args.n, args.family == "adversarial"
     total, notes, dt = parallel_counts(_check_adversarial if adversarial else _check, list(range(n)), parts=32)
     names = sorted({k[0] for k in total if isinstance(k, tuple)})
     rows = [[p, total[(p, "runs")], total[(p, "wrong")], total[(p, "bound")], total[(p, "through")],

@@ -90,7 +90,13 @@ def _check(seeds: list[int]) -> tuple[Counter, list[str]]:
 
 
 def main() -> None:
-    n = int(sys.argv[1]) if len(sys.argv) > 1 else 100
+    import argparse
+
+    ap = argparse.ArgumentParser(description="Walled-in starts and goals, with copies, x every point planner.")
+    ap.add_argument("n", nargs="?", type=int, default=100, help="number of scenes (default 100)")
+    n = ap.parse_args().n
+    if n < 1:  # -1 printed an empty table and exit 0, as if all was well
+        ap.error(f"n must be >= 1, got {n}")
     total, notes, dt = parallel_counts(_check, list(range(n)), parts=16)
     names = sorted({k[0] for k in total if isinstance(k, tuple)})
     rows = [[p, total[(p, "runs")], total[(p, "wrong")], total[(p, "capped")]] for p in names]
