@@ -18,8 +18,13 @@ def did_you_mean(word: object, choices, cutoff: float = 0.6) -> str:
     " (did you mean 'tangentbug'?)"
     >>> did_you_mean("xyz", ["center", "radius"])
     ''
+    >>> did_you_mean("x", [])
+    ''
+    >>> did_you_mean("bug3", ["bug1", "bug2", "mbug"])  # a tie: the longest common start, then the first
+    " (did you mean 'bug1'?)"
     """
     import difflib
+    import os
 
     if not isinstance(word, str):
         return ""
@@ -27,7 +32,15 @@ def did_you_mean(word: object, choices, cutoff: float = 0.6) -> str:
         choices = sorted(choices, key=str)
     names = [str(c) for c in choices]
     lowered = {n.lower(): n for n in names}
-    close = difflib.get_close_matches(word.lower(), list(lowered), n=1, cutoff=cutoff)
+    close = difflib.get_close_matches(word.lower(), list(lowered), n=max(1, len(lowered)), cutoff=cutoff)
+    if close:  # ties went to the last in alphabetical order ('bug3' -> 'mbug')
+
+        def score(c: str) -> float:
+            return difflib.SequenceMatcher(None, word.lower(), c).ratio()
+
+        best = score(close[0])
+        tied = [c for c in lowered if c in close and score(c) == best]
+        close = [max(tied, key=lambda c: len(os.path.commonprefix([word.lower(), c])))]
     if not close:  # 'tangent_bug' / 'tangent-bug' for 'tangentbug'
         bare = {n.lower().replace("_", "").replace("-", ""): n for n in names}
         hit = bare.get(word.lower().replace("_", "").replace("-", ""))

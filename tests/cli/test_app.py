@@ -301,6 +301,9 @@ def test_a_closed_stdout_ends_quietly(tmp_path):
 @pytest.mark.parametrize("args, words", [
     (["run", "block", "-p", "tangent_bug"], ["unknown planner 'tangent_bug' (did you mean 'tangentbug'?)"]),
     (["run", "blok", "-p", "bug2"], ["blok:", "(did you mean 'block'?)"]),
+    # ties: 'bug3' is as close to 'mbug' as to 'bug1' and 'bug2'; alphabetical ties suggested 'mbug'
+    (["run", "block", "-p", "bug3"], ["unknown planner 'bug3' (did you mean 'bug1'?)"]),
+    (["bench", "smoke", "-p", "bugg", "-o", "{tmp}/r.jsonl"], ["unknown planner 'bugg' (did you mean 'bug1'?)"]),
     (["demo", "-p", "bug_1", "-o", "{tmp}/d"], ["(did you mean 'bug1'?)"]),
     (["view", "u-trap", "-p", "bug1", "-o", "{tmp}/v.html"], ["(did you mean 'u_trap'?)"]),
     (["generate", "mazee", "-o", "{tmp}/g"], ["unknown generator 'mazee' (did you mean 'maze'?)"]),

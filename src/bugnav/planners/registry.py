@@ -14,13 +14,12 @@ a new one.
 
 from __future__ import annotations
 
-import difflib
 import importlib
 from collections.abc import Iterator, Mapping
 from functools import cache
 from types import MappingProxyType
 
-from bugnav.errors import BugnavError
+from bugnav.errors import BugnavError, did_you_mean
 from bugnav.planners.spec import POINT, VEHICLE, PlannerSpec
 
 __all__ = ["PLANNER_MODULES", "Registry", "UnknownPlannerError", "default_registry", "POINT", "VEHICLE",
@@ -93,8 +92,7 @@ class Registry:
         try:
             return self._specs[name.lower()]
         except KeyError:
-            close = difflib.get_close_matches(name.lower(), list(self._specs), n=1, cutoff=0.6)
-            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            hint = did_you_mean(name, list(self._specs))  # the one suggestion rule (bugnav.errors)
             raise UnknownPlannerError(f"unknown planner {name!r}{hint}; known planners: "
                                       f"{', '.join(self._specs)}") from None
 
