@@ -644,3 +644,33 @@ def test_map_references_name_the_scene_file_and_the_item(tmp_path):
     with pytest.raises(SceneError) as e:
         rosmap.load_ros_map(tmp_path / "m.yaml")
     assert one_line(e.value) == f"{tmp_path / 'm.yaml'}: image: {tmp_path / 'gone.png'}: no such file"
+
+
+# ------------------------------------------------------------------ the newcomer/adversary review (round 3)
+@pytest.mark.parametrize("meta, message", [
+    ("[" * 900 + "1" + "]" * 900, "meta.k[0]: nested more than 64 levels deep"),  # was a RecursionError traceback
+    ('"\\ud800"', "meta.k: a lone surrogate U+D800 at position 0"),  # was a bare UnicodeEncodeError later
+    ('{"a": ["x\\udfff"]}', "meta.k.a: a lone surrogate U+DFFF at position 1"),
+])
+def test_free_form_meta_is_bounded_and_text(tmp_path, meta, message):
+    for head in ('"start": [0, 0], "goal": [1, 1]', '"map": "m.map", "start": [0.5, 0.5], "goal": [1.5, 0.5]'):
+        body = "{" + head + ', "meta": {"k": ' + meta + "}}"
+        (tmp_path / "m.map").write_text("type octile\nheight 1\nwidth 2\nmap\n..\n")
+        p = tmp_path / "s.json"
+        p.write_text(body)
+        with pytest.raises(SceneError) as e:
+            load_scene(p)
+        assert one_line(e.value).startswith(f"{p}: ") and message in str(e.value), str(e.value)
+    assert len(str(e.value)) < 300  # the item is named, not a path of 900 indices
+
+
+def test_a_lone_surrogate_in_a_name_is_refused_not_crashing_every_later_write(tmp_path):
+    """`"name": "\\ud800"` loaded; then `bugnav run` failed with `error: 'utf-8' codec can't encode ...`
+    (no file named) and `bugnav bench` stopped the whole sweep on it."""
+    p = tmp_path / "s.json"
+    p.write_text('{"name": "a\\ud800", "start": [0, 0], "goal": [1, 1]}')
+    with pytest.raises(SceneError, match=r"s\.json: name: control character U\+D800 at position 1 \(a lone surrogate"):
+        load_scene(p)
+    r = run_cli("bench", str(p), "-p", "bug2", "-j", "1", "--no-progress", "-o", str(tmp_path / "r.jsonl"))
+    assert r.returncode == 0, r.stderr  # the sweep goes on: the file's runs are `invalid scene`
+    assert "invalid scene" in (tmp_path / "r.jsonl").read_text() and "U+D800" in (tmp_path / "r.jsonl").read_text()

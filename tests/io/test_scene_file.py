@@ -501,7 +501,8 @@ def test_a_map_scene_file_loads_the_map_s_polygons(tmp_path):
     ("map: maps/none.map\nstart: [0.5, 3.5]\ngoal: [5.5, 0.5]\n", "map: "),
     ("map: maps/m.map\nstart: [1.5, 2.5]\ngoal: [5.5, 0.5]\n", "start (1.5, 2.5) is inside obstacle"),
     # a NUL in the path: os.path raised a bare `ValueError: embedded null byte` (no file, no item)
-    ('map: "maps/m\\0.map"\nstart: [0.5, 3.5]\ngoal: [5.5, 0.5]\n', "map: 'maps/m\\x00.map': a path cannot contain a NUL"),
+    ('map: "maps/m\\0.map"\nstart: [0.5, 3.5]\ngoal: [5.5, 0.5]\n',
+     "map: 'maps/m\\x00.map': a path cannot contain a NUL"),
     ('map: "maps/m\\0.yaml"\nstart: [0.5, 3.5]\ngoal: [5.5, 0.5]\n', "map: 'maps/m\\x00.yaml': a path cannot contain"),
 ])
 def test_map_scene_file_errors_are_one_line_naming_the_file(tmp_path, body, expect):

@@ -236,8 +236,8 @@ VEHICLE_DEMO_PREFIX = "mbug_env"
 def demo_runs(out: str, planners: list[str] | None = None, direction: str | None = None, plots: bool = True,
               progress=None):
     """Every point planner on every built-in scene, and every vehicle planner on the M-Bug scenes
-    (``mbug_env1`` ... ``mbug_env5`` and ``mbug_env1_walls``); one comparison PNG per scene in ``out``. ``planners`` restricts
-    the planners (point or vehicle).
+    (``mbug_env1`` ... ``mbug_env5`` and ``mbug_env1_walls``); one comparison PNG per scene in ``out``.
+    ``planners`` restricts the planners (point or vehicle).
 
     ``progress(k, n, scene_name)``, if given, is called before each scene's runs (k from 1).
     Returns ``(rows, pngs)``: rows of (scene, planner, Result) and the PNG paths written.

@@ -139,14 +139,52 @@ class SceneData(_Model):
         bad = _control_character(v.get("description", "").replace("\n", " ").replace("\t", " "))
         if bad is not None:
             raise ValueError(f"meta.description: control character {bad} (line breaks and tabs are fine)")
+        _check_free_form(v)
         return v
 
 
+#: how deep ``meta`` may nest (a JSON file 900 levels deep crashed the loader with a RecursionError)
+MAX_META_DEPTH = 64
+
+
+def _check_free_form(meta: dict[str, Any]) -> None:
+    """``meta`` nests at most :data:`MAX_META_DEPTH` levels and its strings (keys too) are text that can
+    be written as UTF-8: a JSON escape ``"\\ud800"`` (a lone surrogate) made every later write of the
+    scene - a summary, a results line, ``save_scene`` - fail with a bare UnicodeEncodeError."""
+    stack: list[tuple[Any, str, int]] = [(meta, "meta", 1)]
+    while stack:
+        v, where, depth = stack.pop()
+        if isinstance(v, str):
+            bad = _surrogate(v)
+            if bad is not None:
+                raise ValueError(f"{where}: {bad}")
+        elif isinstance(v, dict | list | tuple):
+            if depth > MAX_META_DEPTH:
+                raise ValueError(f"{where}: nested more than {MAX_META_DEPTH} levels deep")
+            items = v.items() if isinstance(v, dict) else enumerate(v)
+            for k, x in items:
+                if isinstance(k, str) and _surrogate(k) is not None:
+                    raise ValueError(f"{where}: key {k!r}: {_surrogate(k)}")
+                here = where if depth > 2 else f"{where}.{k}" if isinstance(v, dict) else f"{where}[{k}]"
+                stack.append((x, here, depth + 1))
+
+
+def _surrogate(v: str) -> str | None:
+    """'a lone surrogate U+D800 at position 3 (not text: ...)' for a string that is not valid Unicode."""
+    for i, ch in enumerate(v):
+        if 0xD800 <= ord(ch) <= 0xDFFF:
+            return f"a lone surrogate U+{ord(ch):04X} at position {i} (not Unicode text; cannot be written as UTF-8)"
+    return None
+
+
 def _control_character(v: str | None) -> str | None:
-    """'U+001B at position 3' for the first control character of ``v`` (C0, DEL, C1), else None."""
+    """'U+001B at position 3' for the first control character of ``v`` (C0, DEL, C1), or the first lone
+    surrogate (a JSON ``\\ud800`` escape: not text), else None."""
     for i, ch in enumerate(v or ""):
         if ord(ch) < 0x20 or 0x7F <= ord(ch) < 0xA0:
             return f"U+{ord(ch):04X} at position {i}"
+        if 0xD800 <= ord(ch) <= 0xDFFF:
+            return f"U+{ord(ch):04X} at position {i} (a lone surrogate: not Unicode text)"
     return None
 
 
@@ -688,7 +726,8 @@ def scene_file_name(path: str | os.PathLike[str]) -> str:
 
 def _name_of(data: Any, stem: str) -> str:
     name = data.get("name") if isinstance(data, dict) else None
-    return str(name) if isinstance(name, str) else stem
+    # a name the loader refuses (an escape sequence, a lone surrogate) names nothing: the stem does
+    return str(name) if isinstance(name, str) and _control_character(name) is None else stem
 
 
 # ----------------------------------------------------------------------------------------------------
