@@ -488,6 +488,9 @@ def test_a_killed_animation_leaves_the_earlier_video_intact(tmp_path):
     (["bench", "builtin", "-p", "mbug", "--seed", "-1", "-o", "{tmp}/r.jsonl"], ["--seed must be >= 0, got -1"]),
     (["bench", "builtin", "-p", "bug2", "--chunk", "0", "--dry-run", "-o", "{tmp}/r.jsonl"], ["--chunk 0", ">= 1"]),
     (["generate", "maze", "-o", "{tmp}/f/g"], ["--out {tmp}/f/g: cannot create it: {tmp}/f is a file"]),
+    # generated for ever, --dry-run too (bugnav generate caps --count at 1000000)
+    (["bench", "gen:maze:count=99999999999", "-p", "bug2", "--dry-run", "-o", "{tmp}/r.jsonl"],
+     ["count=99999999999 must be <= 1000000"]),
 ])
 def test_hostile_numbers_and_paths_are_one_line(tmp_path, args, words):
     """Found in the newcomer/adversary review: --fps 1e9 (numpy asked for 75 GiB: a traceback), a

@@ -277,6 +277,8 @@ def _builtin(spec: str, opts: dict[str, str]) -> list[SuiteScene]:
 def _generated(spec: str, kind: str, opts: dict[str, str]) -> list[SuiteScene]:
     seed = _int_option(spec, opts, "seed", 0)
     count = _int_option(spec, opts, "count", 100, minimum=1)
+    if count > 1_000_000:  # as `bugnav generate --count`; count=99999999999 generated for ever, even --dry-run
+        raise SuiteError(f"suite {spec!r}: count={count} must be <= 1000000")
     kwargs = {k: _value(v) for k, v in opts.items()}
     from bugnav.scenes import generators
     from bugnav.scenes.placement import reference_rule
