@@ -145,7 +145,8 @@ MAX_COUNT = 1_000_000
 def generate_cmd(
     kind: str = typer.Argument(..., metavar="KIND", help="Generator: random_convex, random_nonconvex, maze, rooms, "
                                "spiral, u_trap, goal_walled, start_walled."),
-    seed: int = typer.Option(0, "--seed", help="Seed (scene i uses numpy default_rng([seed, i]))."),
+    seed: int = typer.Option(0, "--seed", help="Seed, an integer >= 0: scene i is drawn from numpy "
+                             "default_rng((seed, i)), so a scene does not depend on COUNT."),
     count: int = typer.Option(1, "--count", help="Number of scenes."),
     out: Path = typer.Option(..., "--out", "-o", help="Folder for the scene files (created if missing)."),
     param: list[str] = typer.Option([], "--param",
