@@ -499,3 +499,22 @@ def test_hostile_numbers_and_paths_are_one_line(tmp_path, args, words):
     (tmp_path / "f").write_text("a file")
     _one_error_line(_invoke(*[a.format(tmp=tmp_path) for a in args]), *[w.format(tmp=tmp_path) for w in words])
     assert not (tmp_path / "a.gif").exists()
+
+
+def test_every_option_is_explained_in_full_in_help():
+    """Every option and argument has a help text, and `--help` shows all of it: rich markup ate
+    `[seed, i]` from `generate --seed` ('default_rng([seed, i])' was printed 'default_rng()')."""
+    import re
+
+    for path, cmd in _commands():
+        res = _invoke(*path, "--help", env={"COLUMNS": "300"})
+        assert res.exit_code == 0, (path, res.output)
+        shown = " ".join(re.sub(r"[│╭╮╰╯─]", " ", res.stdout).split())
+        doc = " ".join((cmd.help or "").split())
+        assert doc.split(".")[0] in shown, (path, doc)
+        for p in cmd.params:
+            if p.name == "help" or getattr(p, "hidden", False):  # bench's --backend: a test seam
+                continue
+            text = " ".join((getattr(p, "help", None) or "").split())
+            assert text, f"bugnav {' '.join(path)}: {p.name} has no help text"
+            assert text in shown, f"bugnav {' '.join(path)} --help does not show in full: {text!r}"
