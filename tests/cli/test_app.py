@@ -518,3 +518,20 @@ def test_every_option_is_explained_in_full_in_help():
             text = " ".join((getattr(p, "help", None) or "").split())
             assert text, f"bugnav {' '.join(path)}: {p.name} has no help text"
             assert text in shown, f"bugnav {' '.join(path)} --help does not show in full: {text!r}"
+
+
+def test_a_symlink_loop_as_output_is_refused_and_stays_a_link(tmp_path):
+    """`-o lo1.json` with lo1.json -> lo2.json -> lo1.json: the run replaced the link with a regular file
+    (a written file must go through a symlink, never replace it); a loop in the folder's place was
+    called 'a file, not a folder'."""
+    (tmp_path / "lo1.json").symlink_to(tmp_path / "lo2.json")
+    (tmp_path / "lo2.json").symlink_to(tmp_path / "lo1.json")
+    _one_error_line(_invoke("run", "block", "-p", "bug2", "-o", tmp_path / "lo1.json"),
+                    f"--out {tmp_path / 'lo1.json'}: is a loop of symbolic links, not a regular file")
+    assert (tmp_path / "lo1.json").is_symlink()
+    (tmp_path / "d1").symlink_to(tmp_path / "d2")
+    (tmp_path / "d2").symlink_to(tmp_path / "d1")
+    _one_error_line(_invoke("generate", "maze", "-o", tmp_path / "d1"),
+                    f"cannot create it: {tmp_path / 'd1'} is a symbolic link to nothing (or a loop of them)")
+    assert (tmp_path / "d1").is_symlink() and sorted(p.name for p in tmp_path.iterdir()) == [
+        "d1", "d2", "lo1.json", "lo2.json"]

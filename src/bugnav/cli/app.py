@@ -362,14 +362,15 @@ def emit(text: str, out: str | os.PathLike[str] | None) -> None:
 
 def _not_regular(p: Path) -> str | None:
     """How an existing ``p`` (followed through symlinks) is not a regular file, or None."""
+    import errno
     import stat
 
     from bugnav.io.files import describe_mode
 
     try:
         st = os.stat(p)
-    except OSError:
-        return None
+    except OSError as exc:  # missing: fine; a loop of symlinks: replacing it would replace a link
+        return "a loop of symbolic links" if exc.errno == errno.ELOOP else None
     return None if stat.S_ISREG(st.st_mode) else describe_mode(st.st_mode)
 
 
@@ -556,6 +557,9 @@ def _make_parent(p: Path, option: str, shown: Path | None = None) -> None:
     shown = p if shown is None else shown
     for above in (folder, *folder.parents):
         if above.exists() or above.is_symlink():
+            if not above.exists():  # a symlink to nothing, or a loop of them
+                raise BugnavError(f"{option} {shown}: cannot create it: {above} is a symbolic link to nothing "
+                                  f"(or a loop of them)")
             if not above.is_dir():
                 raise BugnavError(f"{option} {shown}: cannot create it: {above} is a file, not a folder")
             break
