@@ -40,6 +40,7 @@ BOX_MARGIN = 0.25  # the meshed box: the vertices' box grown by this fraction of
 SEED_CELLS = 64  # point location starts from the triangle of a coarse SEED_CELLS x SEED_CELLS grid
 NODE_CAP = 4096  # initial capacity of a query's search node arrays (grown by doubling)
 MAX_NODES_PER_TRIANGLE = 8  # a safety net: a search generating more nodes than this x triangles gives up
+MERGE_MIN_SIN = 1e-6  # a merged polygon turns by more than this sine (x 1000 the angle tolerance) at every vertex
 
 # search node fields: nf[k] = (g, Lx, Ly, Rx, Ry), ni[k] = (root, va, vb, tri, parent, kind)
 # and the kind of node in ni[k, 5]
@@ -178,20 +179,135 @@ def _grow(nf, ni, cnt):
 
 
 @njit(cache=True)
-def _push(nf, ni, cnt, heap, root, rx, ry, g, lx, ly, qx, qy, va, vb, tri, parent, tx, ty, kind, tol, skip, ub):
-    """Append a search node (root, g, interval [l, q] on the edge va -> vb of triangle tri) and push it;
-    skipped when tri is -1 (the edge is an obstacle's) or the interval is a point (unless a fan).
+def _convex_turn(P, y, a, x, min_sin):
+    """Whether the boundary y -> a -> x turns left at a by more than min_sin (the sine of the turn)."""
+    ux = P[a, 0] - P[y, 0]
+    uy = P[a, 1] - P[y, 1]
+    wx = P[x, 0] - P[a, 0]
+    wy = P[x, 1] - P[a, 1]
+    return _cross(ux, uy, wx, wy) > min_sin * math.hypot(ux, uy) * math.hypot(wx, wy)
+
+
+@njit(cache=True)
+def _polygons(P, TV, NB, free, order, merge, min_sin):
+    """The free triangles merged into convex polygons (Hertel-Mehlhorn: a diagonal shared by two free
+    polygons is removed when both of its ends stay convex, by more than ``min_sin``; diagonals tried in
+    ``order``, longest first). Without ``merge``, one polygon per free triangle.
+
+    Returns (PS, PV, PN, tri_poly): polygon p's vertices are PV[PS[p]:PS[p+1]], counter-clockwise; PN
+    at the same place is the polygon across the edge from that vertex to the next (-1: an obstacle's
+    edge or the box); tri_poly the polygon of every triangle (-1 when not free)."""
+    nt = TV.shape[0]
+    nh = 3 * nt
+    nxt = np.empty(nh, dtype=np.int64)
+    prv = np.empty(nh, dtype=np.int64)
+    twin = np.full(nh, -1, dtype=np.int64)
+    alive = np.zeros(nh, dtype=np.bool_)
+    org = np.empty(nh, dtype=np.int64)
+    uf = np.arange(nt)
+    for t in range(nt):
+        for k in range(3):
+            h = 3 * t + k
+            org[h] = TV[t, k]
+            if not free[t]:
+                continue
+            alive[h] = True
+            nxt[h] = 3 * t + (k + 1) % 3
+            prv[h] = 3 * t + (k + 2) % 3
+            n = NB[t, k]
+            if n >= 0:
+                b = TV[t, (k + 1) % 3]
+                for kk in range(3):
+                    if TV[n, kk] == b:
+                        twin[h] = 3 * n + kk
+    if merge:
+        for h in order:
+            tw = twin[h]
+            if tw < 0 or not alive[h] or not alive[tw]:
+                continue
+            if not _convex_turn(P, org[prv[h]], org[h], org[nxt[nxt[tw]]], min_sin):
+                continue
+            if not _convex_turn(P, org[prv[tw]], org[tw], org[nxt[nxt[h]]], min_sin):
+                continue
+            ph = prv[h]
+            nh_ = nxt[h]
+            pt = prv[tw]
+            nt_ = nxt[tw]
+            nxt[ph] = nt_
+            prv[nt_] = ph
+            nxt[pt] = nh_
+            prv[nh_] = pt
+            alive[h] = False
+            alive[tw] = False
+            a = h // 3
+            while uf[a] != a:
+                a = uf[a]
+            b = tw // 3
+            while uf[b] != b:
+                b = uf[b]
+            uf[max(a, b)] = min(a, b)
+    poly_of = np.full(nh, -1, dtype=np.int64)
+    PS = np.empty(nt + 1, dtype=np.int64)
+    PV = np.empty(nh, dtype=np.int64)
+    PH = np.empty(nh, dtype=np.int64)
+    root_poly = np.full(nt, -1, dtype=np.int64)
+    npoly = 0
+    cnt = 0
+    for h0 in range(nh):
+        if not alive[h0] or poly_of[h0] >= 0:
+            continue
+        PS[npoly] = cnt
+        h = h0
+        while True:
+            poly_of[h] = npoly
+            PV[cnt] = org[h]
+            PH[cnt] = h
+            cnt += 1
+            h = nxt[h]
+            if h == h0:
+                break
+        a = h0 // 3
+        while uf[a] != a:
+            a = uf[a]
+        root_poly[a] = npoly
+        npoly += 1
+    PS[npoly] = cnt
+    PN = np.full(cnt, -1, dtype=np.int64)
+    for i in range(cnt):
+        tw = twin[PH[i]]
+        if tw >= 0 and alive[tw]:
+            PN[i] = poly_of[tw]
+    tri_poly = np.full(nt, -1, dtype=np.int64)
+    for t in range(nt):
+        if free[t]:
+            a = t
+            while uf[a] != a:
+                a = uf[a]
+            tri_poly[t] = root_poly[a]
+    return PS[:npoly + 1].copy(), PV[:cnt].copy(), PN, tri_poly
+
+
+@njit(cache=True)
+def _push(nf, ni, cnt, heap, root, rx, ry, g, lx, ly, qx, qy, va, vb, poly, parent, tx, ty, kind, tol, skip, ub):
+    """Append a search node (root, g, interval [l, q] on the edge va -> vb of polygon poly) and push it;
+    skipped when poly is -1 (the edge is an obstacle's) or the interval is a point (unless a fan).
 
     ``kind``: NODE_CONE (an interval seen from the root), NODE_FAN (the root is an end of the edge: it
-    sees all of tri) or NODE_TURN (the root is an end of the edge and the path just turned there: it
-    sees the part of tri beyond the ray from the previous root, which (lx, ly) holds).
+    sees all of poly) or NODE_TURN (the root is an end of the edge and the path just turned there: it
+    sees the part of poly beyond the ray from the previous root, which (lx, ly) holds).
 
-    Also skipped: a node into a dead end (``skip[tri]``: a triangle whose only free neighbour is the one
+    Also skipped: a node into a dead end (``skip[poly]``: a polygon whose only free neighbour is the one
     the node comes from, and that does not hold t: nothing lies beyond it), and a node whose f is no
     less than ``ub[0]``, the shortest way to t found so far."""
-    if tri < 0 or skip[tri]:
+    if poly < 0 or skip[poly]:
         return nf, ni, cnt
     if kind == NODE_CONE and math.hypot(qx - lx, qy - ly) <= tol:
+        return nf, ni, cnt
+    if kind != NODE_CONE:
+        h = math.hypot(tx - rx, ty - ry)
+    else:
+        h = _h(rx, ry, lx, ly, qx, qy, tx, ty)
+    if g + h >= ub[0]:
         return nf, ni, cnt
     nf, ni = _grow(nf, ni, cnt)
     nf[cnt, 0] = g
@@ -202,22 +318,16 @@ def _push(nf, ni, cnt, heap, root, rx, ry, g, lx, ly, qx, qy, va, vb, tri, paren
     ni[cnt, 0] = root
     ni[cnt, 1] = va
     ni[cnt, 2] = vb
-    ni[cnt, 3] = tri
+    ni[cnt, 3] = poly
     ni[cnt, 4] = parent
     ni[cnt, 5] = kind
-    if kind != NODE_CONE:
-        h = math.hypot(tx - rx, ty - ry)
-    else:
-        h = _h(rx, ry, lx, ly, qx, qy, tx, ty)
-    if g + h >= ub[0]:
-        return nf, ni, cnt
     heapq.heappush(heap, (g + h, cnt))
     return nf, ni, cnt + 1
 
 
 @njit(cache=True)
-def _search(sx, sy, tx, ty, s_tris, t_tris, P, TV, NB, corner, W, tol, eps, max_nodes, best, turn_from, turn_g, is_t,
-            skip, dead):
+def _search(sx, sy, tx, ty, s_polys, t_polys, P, PS, PV, PN, corner, W, tol, eps, max_nodes, best, turn_from,
+            turn_g, is_t, skip, dead):
     """Polyanya from s to t. Returns (node arrays, index of the target node or -1, nodes expanded): the
     target node's g is the length, and its parent chain gives the roots (the turns) back to s."""
     # best (per vertex), turn_from / turn_g (per vertex and side: the root and g of the last turn made
@@ -226,10 +336,10 @@ def _search(sx, sy, tx, ty, s_tris, t_tris, P, TV, NB, corner, W, tol, eps, max_
     touched = [0]
     touched.pop()
     ub = np.full(1, np.inf)
-    for t in t_tris:
+    for t in t_polys:
         is_t[t] = True
         skip[t] = False
-    nf, ni, u, pops = _search_loop(sx, sy, tx, ty, s_tris, P, TV, NB, corner, W, tol, eps, max_nodes, best,
+    nf, ni, u, pops = _search_loop(sx, sy, tx, ty, s_polys, P, PS, PV, PN, corner, W, tol, eps, max_nodes, best,
                                    turn_from, turn_g, is_t, skip, ub, touched)
     for v in touched:
         best[v] = np.inf
@@ -237,30 +347,36 @@ def _search(sx, sy, tx, ty, s_tris, t_tris, P, TV, NB, corner, W, tol, eps, max_
         turn_from[2 * v + 1] = -2
         turn_g[2 * v] = np.inf
         turn_g[2 * v + 1] = np.inf
-    for t in t_tris:
+    for t in t_polys:
         is_t[t] = False
         skip[t] = dead[t]
     return nf, ni, u, pops
 
 
 @njit(cache=True)
-def _search_loop(sx, sy, tx, ty, s_tris, P, TV, NB, corner, W, tol, eps, max_nodes, best, turn_from, turn_g, is_t,
-                 skip, ub, touched):
-    """The search of :func:`_search` (its scratch arrays given)."""
+def _search_loop(sx, sy, tx, ty, s_polys, P, PS, PV, PN, corner, W, tol, eps, max_nodes, best, turn_from, turn_g,
+                 is_t, skip, ub, touched):
+    """The search of :func:`_search` (its scratch arrays given).
+
+    In a node's polygon (n vertices, counter-clockwise), V(0) = va and V(1) = vb are the ends of the
+    edge it entered by, V(j) the others, and e_j (j = 1 .. n-1) the far edge V(j) -> V(j+1), N(j) the
+    polygon across it: seen from the root they run from right (e_1, at vb) to left (e_{n-1}, at va)."""
     nf = np.empty((NODE_CAP, 5))
     ni = np.empty((NODE_CAP, 6), dtype=np.int64)
     cnt = 0
     heap = [(0.0, 0)]
     heap.pop()
-    # initial nodes: every edge of every triangle around s that does not hold s
-    for t in s_tris:
-        for k in range(3):
-            a = TV[t, k]
-            b = TV[t, (k + 1) % 3]
+    # initial nodes: every edge of every polygon around s that does not hold s
+    for t in s_polys:
+        s0 = PS[t]
+        n = PS[t + 1] - s0
+        for k in range(n):
+            a = PV[s0 + k]
+            b = PV[s0 + (k + 1) % n]
             if _seg_dist(sx, sy, P[a, 0], P[a, 1], P[b, 0], P[b, 1]) <= tol:
                 continue
             nf, ni, cnt = _push(nf, ni, cnt, heap, -1, sx, sy, 0.0, P[b, 0], P[b, 1], P[a, 0], P[a, 1], b, a,
-                                NB[t, k], -1, tx, ty, NODE_CONE, tol, skip, ub)
+                                PN[s0 + k], -1, tx, ty, NODE_CONE, tol, skip, ub)
     pops = 0
     while len(heap) > 0:
         f, u = heapq.heappop(heap)
@@ -281,17 +397,16 @@ def _search_loop(sx, sy, tx, ty, s_tris, P, TV, NB, corner, W, tol, eps, max_nod
         qy = nf[u, 4]
         pa = ni[u, 1]
         pb = ni[u, 2]
-        tri = ni[u, 3]
+        poly = ni[u, 3]
+        s0 = PS[poly]
+        n = PS[poly + 1] - s0
         k = 0
-        while TV[tri, k] != pa:
+        while PV[s0 + k] != pa:
             k += 1
-        pc = TV[tri, (k + 2) % 3]
-        nR = NB[tri, (k + 1) % 3]  # across pb -> pc
-        nL = NB[tri, (k + 2) % 3]  # across pc -> pa
         fan = r == pa or r == pb
         lv = lx == P[pa, 0] and ly == P[pa, 1] and corner[pa] and r != pa
         qv = qx == P[pb, 0] and qy == P[pb, 1] and corner[pb] and r != pb
-        if is_t[tri]:  # t is in this triangle: the straight line, or round an interval end
+        if is_t[poly]:  # t is in this polygon: the straight line, or round an interval end
             dt = -1.0
             via = r
             if fan:
@@ -316,65 +431,112 @@ def _search_loop(sx, sy, tx, ty, s_tris, P, TV, NB, corner, W, tol, eps, max_nod
                 nf, ni = _grow(nf, ni, cnt)
                 nf[cnt, 0] = dt
                 ni[cnt, 0] = via
-                ni[cnt, 3] = tri
+                ni[cnt, 3] = poly
                 ni[cnt, 4] = u
                 ni[cnt, 5] = NODE_TARGET
                 heapq.heappush(heap, (dt, cnt))
                 cnt += 1
             continue
-        if fan:  # the root is a vertex of this triangle: the edge opposite it, then on round the root
+        if fan:  # the root is a vertex of this polygon: every far edge, or those beyond the turn's ray
+            whole = True
             if ni[u, 5] == NODE_TURN:  # only beyond the ray from the previous root (in lx, ly) through r
                 dx = rx - lx
                 dy = ry - ly
-                if r == pb:  # a right turn: the part right of the ray, sweeping clockwise
-                    o_a = _cross(dx, dy, P[pa, 0] - rx, P[pa, 1] - ry)
-                    o_c = _cross(dx, dy, P[pc, 0] - rx, P[pc, 1] - ry)
-                    if o_a <= 0.0:
-                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pa, 0], P[pa, 1], P[pc, 0], P[pc, 1],
-                                            pa, pc, nL, u, tx, ty, NODE_CONE, tol, skip, ub)
-                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pc, 0], P[pc, 1], P[pb, 0], P[pb, 1],
-                                            pc, pb, nR, u, tx, ty, NODE_FAN, tol, skip, ub)
-                    elif o_c < 0.0:
-                        xx, xy = _cut(lx, ly, rx, ry, P[pa, 0], P[pa, 1], P[pc, 0], P[pc, 1], tol)
-                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, xx, xy, P[pc, 0], P[pc, 1],
-                                            pa, pc, nL, u, tx, ty, NODE_CONE, tol, skip, ub)
-                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pc, 0], P[pc, 1], P[pb, 0], P[pb, 1],
-                                            pc, pb, nR, u, tx, ty, NODE_FAN, tol, skip, ub)
-                    else:
-                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, lx, ly, P[pb, 0], P[pb, 1],
-                                            pc, pb, nR, u, tx, ty, NODE_TURN, tol, skip, ub)
+                if r == pb:  # a right turn: the part right of the ray, sweeping clockwise from e_1
+                    if _cross(dx, dy, P[pa, 0] - rx, P[pa, 1] - ry) > 0.0:
+                        whole = False
+                        m = n  # the first far vertex from the right on or left of the ray (V(n) = va)
+                        for j in range(2, n):
+                            v = PV[s0 + (k + j) % n]
+                            if _cross(dx, dy, P[v, 0] - rx, P[v, 1] - ry) >= 0.0:
+                                m = j
+                                break
+                        if m == 2:  # the ray leaves by e_1: the turn goes on beyond it
+                            v2 = PV[s0 + (k + 2) % n]
+                            nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, lx, ly, P[pb, 0], P[pb, 1], v2, pb,
+                                                PN[s0 + (k + 1) % n], u, tx, ty, NODE_TURN, tol, skip, ub)
+                        else:
+                            a = PV[s0 + (k + m - 1) % n]
+                            b = PV[s0 + (k + m) % n]
+                            xx, xy = _cut(lx, ly, rx, ry, P[b, 0], P[b, 1], P[a, 0], P[a, 1], tol)
+                            nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, xx, xy, P[a, 0], P[a, 1], b, a,
+                                                PN[s0 + (k + m - 1) % n], u, tx, ty, NODE_CONE, tol, skip, ub)
+                            for j in range(m - 2, 1, -1):
+                                a = PV[s0 + (k + j) % n]
+                                b = PV[s0 + (k + j + 1) % n]
+                                nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[b, 0], P[b, 1], P[a, 0],
+                                                    P[a, 1], b, a, PN[s0 + (k + j) % n], u, tx, ty, NODE_CONE, tol,
+                                                    skip, ub)
+                            v2 = PV[s0 + (k + 2) % n]
+                            nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[v2, 0], P[v2, 1], P[pb, 0],
+                                                P[pb, 1], v2, pb, PN[s0 + (k + 1) % n], u, tx, ty, NODE_FAN, tol,
+                                                skip, ub)
                 else:  # a left turn at r == pa: the part left of the ray, sweeping counter-clockwise
-                    o_b = _cross(dx, dy, P[pb, 0] - rx, P[pb, 1] - ry)
-                    o_c = _cross(dx, dy, P[pc, 0] - rx, P[pc, 1] - ry)
-                    if o_b >= 0.0:
-                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pc, 0], P[pc, 1], P[pb, 0], P[pb, 1],
-                                            pc, pb, nR, u, tx, ty, NODE_CONE, tol, skip, ub)
-                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pa, 0], P[pa, 1], P[pc, 0], P[pc, 1],
-                                            pa, pc, nL, u, tx, ty, NODE_FAN, tol, skip, ub)
-                    elif o_c > 0.0:
-                        xx, xy = _cut(lx, ly, rx, ry, P[pb, 0], P[pb, 1], P[pc, 0], P[pc, 1], tol)
-                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pc, 0], P[pc, 1], xx, xy,
-                                            pc, pb, nR, u, tx, ty, NODE_CONE, tol, skip, ub)
-                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pa, 0], P[pa, 1], P[pc, 0], P[pc, 1],
-                                            pa, pc, nL, u, tx, ty, NODE_FAN, tol, skip, ub)
-                    else:
-                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, lx, ly, P[pa, 0], P[pa, 1],
-                                            pa, pc, nL, u, tx, ty, NODE_TURN, tol, skip, ub)
-            elif r == pa:
-                nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pc, 0], P[pc, 1], P[pb, 0], P[pb, 1], pc, pb,
-                                    nR, u, tx, ty, NODE_CONE, tol, skip, ub)
-                nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pa, 0], P[pa, 1], P[pc, 0], P[pc, 1], pa, pc,
-                                    nL, u, tx, ty, NODE_FAN, tol, skip, ub)
-            else:
-                nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pa, 0], P[pa, 1], P[pc, 0], P[pc, 1], pa, pc,
-                                    nL, u, tx, ty, NODE_CONE, tol, skip, ub)
-                nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pc, 0], P[pc, 1], P[pb, 0], P[pb, 1], pc, pb,
-                                    nR, u, tx, ty, NODE_FAN, tol, skip, ub)
+                    if _cross(dx, dy, P[pb, 0] - rx, P[pb, 1] - ry) < 0.0:
+                        whole = False
+                        m = 1  # the first far vertex from the left on or right of the ray (V(1) = vb)
+                        for j in range(n - 1, 1, -1):
+                            v = PV[s0 + (k + j) % n]
+                            if _cross(dx, dy, P[v, 0] - rx, P[v, 1] - ry) <= 0.0:
+                                m = j
+                                break
+                        vl = PV[s0 + (k + n - 1) % n]
+                        if m == n - 1:  # the ray leaves by e_{n-1}: the turn goes on beyond it
+                            nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, lx, ly, P[pa, 0], P[pa, 1], pa, vl,
+                                                PN[s0 + (k + n - 1) % n], u, tx, ty, NODE_TURN, tol, skip, ub)
+                        else:
+                            a = PV[s0 + (k + m) % n]
+                            b = PV[s0 + (k + m + 1) % n]
+                            xx, xy = _cut(lx, ly, rx, ry, P[a, 0], P[a, 1], P[b, 0], P[b, 1], tol)
+                            nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[b, 0], P[b, 1], xx, xy, b, a,
+                                                PN[s0 + (k + m) % n], u, tx, ty, NODE_CONE, tol, skip, ub)
+                            for j in range(m + 1, n - 1):
+                                a = PV[s0 + (k + j) % n]
+                                b = PV[s0 + (k + j + 1) % n]
+                                nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[b, 0], P[b, 1], P[a, 0],
+                                                    P[a, 1], b, a, PN[s0 + (k + j) % n], u, tx, ty, NODE_CONE, tol,
+                                                    skip, ub)
+                            nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pa, 0], P[pa, 1], P[vl, 0],
+                                                P[vl, 1], pa, vl, PN[s0 + (k + n - 1) % n], u, tx, ty, NODE_FAN, tol,
+                                                skip, ub)
+            if whole:
+                if r == pa:  # e_1 .. e_{n-2} whole, then the fan on e_{n-1} (at va)
+                    for j in range(1, n - 1):
+                        a = PV[s0 + (k + j) % n]
+                        b = PV[s0 + (k + j + 1) % n]
+                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[b, 0], P[b, 1], P[a, 0], P[a, 1],
+                                            b, a, PN[s0 + (k + j) % n], u, tx, ty, NODE_CONE, tol, skip, ub)
+                    vl = PV[s0 + (k + n - 1) % n]
+                    nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pa, 0], P[pa, 1], P[vl, 0], P[vl, 1], pa,
+                                        vl, PN[s0 + (k + n - 1) % n], u, tx, ty, NODE_FAN, tol, skip, ub)
+                else:  # e_{n-1} .. e_2 whole, then the fan on e_1 (at vb)
+                    for j in range(n - 1, 1, -1):
+                        a = PV[s0 + (k + j) % n]
+                        b = PV[s0 + (k + j + 1) % n]
+                        nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[b, 0], P[b, 1], P[a, 0], P[a, 1],
+                                            b, a, PN[s0 + (k + j) % n], u, tx, ty, NODE_CONE, tol, skip, ub)
+                    v2 = PV[s0 + (k + 2) % n]
+                    nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[v2, 0], P[v2, 1], P[pb, 0], P[pb, 1], v2,
+                                        pb, PN[s0 + (k + 1) % n], u, tx, ty, NODE_FAN, tol, skip, ub)
             continue
         dq = math.hypot(qx - rx, qy - ry)
         dl = math.hypot(lx - rx, ly - ry)
-        o_r = _cross(qx - rx, qy - ry, P[pc, 0] - rx, P[pc, 1] - ry) / dq  # pc left of the right ray > 0
-        o_l = _cross(lx - rx, ly - ry, P[pc, 0] - rx, P[pc, 1] - ry) / dl  # pc right of the left ray < 0
+        # the far edges the right and the left ray leave by: e_jR, e_jL (a far vertex within tol of the right
+        # ray counts as right of it; a cone narrower than tol leaves by e_jR only)
+        jR = n - 1
+        for j in range(2, n):
+            v = PV[s0 + (k + j) % n]
+            if _cross(qx - rx, qy - ry, P[v, 0] - rx, P[v, 1] - ry) / dq > tol:
+                jR = j - 1
+                break
+        jL = 1
+        for j in range(n - 1, 1, -1):
+            v = PV[s0 + (k + j) % n]
+            if _cross(lx - rx, ly - ry, P[v, 0] - rx, P[v, 1] - ry) / dl < -tol:
+                jL = j
+                break
+        if jL < jR:
+            jL = jR
         # the turns: a corner at an interval end that the ray from r passes with the obstacle on the turn's
         # side (a taut path wraps round it), reached no more cheaply before
         gq = g + dq
@@ -407,45 +569,57 @@ def _search_loop(sx, sy, tx, ty, s_tris, P, TV, NB, corner, W, tol, eps, max_nod
                 best[pa] = gl
                 turn_from[key] = r
                 turn_g[key] = gl
-        if o_r > tol and o_l < -tol:  # pc inside the cone: it splits the two far edges
-            xrx, xry = _cut(rx, ry, qx, qy, P[pb, 0], P[pb, 1], P[pc, 0], P[pc, 1], tol)
-            xlx, xly = _cut(rx, ry, lx, ly, P[pc, 0], P[pc, 1], P[pa, 0], P[pa, 1], tol)
-            nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, P[pc, 0], P[pc, 1], xrx, xry, pc, pb, nR, u, tx, ty,
-                                NODE_CONE, tol, skip, ub)
-            nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, xlx, xly, P[pc, 0], P[pc, 1], pa, pc, nL, u, tx, ty,
-                                NODE_CONE, tol, skip, ub)
-            if qv:  # the ray r -> pb leaves the triangle at pb: the turn goes on beyond pb -> pc
-                nf, ni, cnt = _push(nf, ni, cnt, heap, pb, qx, qy, gq, rx, ry, qx, qy, pc, pb, nR, u, tx, ty,
-                                    NODE_TURN, tol, skip, ub)
-            if lv:
-                nf, ni, cnt = _push(nf, ni, cnt, heap, pa, lx, ly, gl, rx, ry, lx, ly, pa, pc, nL, u, tx, ty,
-                                    NODE_TURN, tol, skip, ub)
-        elif o_r <= tol:  # pc on or right of the right ray: the cone leaves through pc -> pa
-            xrx, xry = _cut(rx, ry, qx, qy, P[pc, 0], P[pc, 1], P[pa, 0], P[pa, 1], tol)
-            xlx, xly = _cut(rx, ry, lx, ly, P[pc, 0], P[pc, 1], P[pa, 0], P[pa, 1], tol)
-            nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, xlx, xly, xrx, xry, pa, pc, nL, u, tx, ty, NODE_CONE,
-                                tol, skip, ub)
-            if qv:  # the ray r -> pb crosses the triangle: the turn sees [xr, pc] and all beyond pb -> pc
-                nf, ni, cnt = _push(nf, ni, cnt, heap, pb, qx, qy, gq, P[pc, 0], P[pc, 1], P[pb, 0], P[pb, 1], pc, pb,
-                                    nR, u, tx, ty, NODE_FAN, tol, skip, ub)
-                nf, ni, cnt = _push(nf, ni, cnt, heap, pb, qx, qy, gq, xrx, xry, P[pc, 0], P[pc, 1], pa, pc, nL, u,
-                                    tx, ty, NODE_CONE, tol, skip, ub)
-            if lv:
-                nf, ni, cnt = _push(nf, ni, cnt, heap, pa, lx, ly, gl, rx, ry, lx, ly, pa, pc, nL, u, tx, ty,
-                                    NODE_TURN, tol, skip, ub)
-        else:  # pc on or left of the left ray: the cone leaves through pb -> pc
-            xrx, xry = _cut(rx, ry, qx, qy, P[pb, 0], P[pb, 1], P[pc, 0], P[pc, 1], tol)
-            xlx, xly = _cut(rx, ry, lx, ly, P[pb, 0], P[pb, 1], P[pc, 0], P[pc, 1], tol)
-            nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, xlx, xly, xrx, xry, pc, pb, nR, u, tx, ty, NODE_CONE,
-                                tol, skip, ub)
-            if qv:
-                nf, ni, cnt = _push(nf, ni, cnt, heap, pb, qx, qy, gq, rx, ry, qx, qy, pc, pb, nR, u, tx, ty,
-                                    NODE_TURN, tol, skip, ub)
-            if lv:  # the ray r -> pa crosses the triangle: the turn sees [pc, xl] and all beyond pc -> pa
-                nf, ni, cnt = _push(nf, ni, cnt, heap, pa, lx, ly, gl, P[pc, 0], P[pc, 1], xlx, xly, pc, pb, nR, u,
-                                    tx, ty, NODE_CONE, tol, skip, ub)
-                nf, ni, cnt = _push(nf, ni, cnt, heap, pa, lx, ly, gl, P[pa, 0], P[pa, 1], P[pc, 0], P[pc, 1], pa, pc,
-                                    nL, u, tx, ty, NODE_FAN, tol, skip, ub)
+        # the observable successors: e_jR from the right ray's exit, e_jL up to the left ray's, all between
+        xrx = xry = xlx = xly = 0.0
+        for j in range(jR, jL + 1):
+            a = PV[s0 + (k + j) % n]
+            b = PV[s0 + (k + j + 1) % n]
+            if j == jR:
+                ex, ey = _cut(rx, ry, qx, qy, P[a, 0], P[a, 1], P[b, 0], P[b, 1], tol)
+                xrx = ex
+                xry = ey
+            else:
+                ex = P[a, 0]
+                ey = P[a, 1]
+            if j == jL:
+                fx, fy = _cut(rx, ry, lx, ly, P[a, 0], P[a, 1], P[b, 0], P[b, 1], tol)
+                xlx = fx
+                xly = fy
+            else:
+                fx = P[b, 0]
+                fy = P[b, 1]
+            nf, ni, cnt = _push(nf, ni, cnt, heap, r, rx, ry, g, fx, fy, ex, ey, b, a, PN[s0 + (k + j) % n], u, tx,
+                                ty, NODE_CONE, tol, skip, ub)
+        if qv:  # right of the right ray, seen from the turn at pb: e_1 .. e_jR (e_jR up to the exit)
+            v2 = PV[s0 + (k + 2) % n]
+            if jR == 1:  # the ray r -> pb leaves the polygon at pb: the turn goes on beyond e_1
+                nf, ni, cnt = _push(nf, ni, cnt, heap, pb, qx, qy, gq, rx, ry, qx, qy, v2, pb, PN[s0 + (k + 1) % n],
+                                    u, tx, ty, NODE_TURN, tol, skip, ub)
+            else:
+                nf, ni, cnt = _push(nf, ni, cnt, heap, pb, qx, qy, gq, P[v2, 0], P[v2, 1], P[pb, 0], P[pb, 1], v2,
+                                    pb, PN[s0 + (k + 1) % n], u, tx, ty, NODE_FAN, tol, skip, ub)
+                for j in range(2, jR + 1):
+                    a = PV[s0 + (k + j) % n]
+                    b = PV[s0 + (k + j + 1) % n]
+                    ex = xrx if j == jR else P[b, 0]
+                    ey = xry if j == jR else P[b, 1]
+                    nf, ni, cnt = _push(nf, ni, cnt, heap, pb, qx, qy, gq, ex, ey, P[a, 0], P[a, 1], b, a,
+                                        PN[s0 + (k + j) % n], u, tx, ty, NODE_CONE, tol, skip, ub)
+        if lv:  # left of the left ray, seen from the turn at pa: e_jL (from the exit) .. e_{n-1}
+            vl = PV[s0 + (k + n - 1) % n]
+            if jL == n - 1:  # the ray r -> pa leaves the polygon at pa: the turn goes on beyond e_{n-1}
+                nf, ni, cnt = _push(nf, ni, cnt, heap, pa, lx, ly, gl, rx, ry, lx, ly, pa, vl,
+                                    PN[s0 + (k + n - 1) % n], u, tx, ty, NODE_TURN, tol, skip, ub)
+            else:
+                for j in range(jL, n - 1):
+                    a = PV[s0 + (k + j) % n]
+                    b = PV[s0 + (k + j + 1) % n]
+                    ex = xlx if j == jL else P[a, 0]
+                    ey = xly if j == jL else P[a, 1]
+                    nf, ni, cnt = _push(nf, ni, cnt, heap, pa, lx, ly, gl, P[b, 0], P[b, 1], ex, ey, b, a,
+                                        PN[s0 + (k + j) % n], u, tx, ty, NODE_CONE, tol, skip, ub)
+                nf, ni, cnt = _push(nf, ni, cnt, heap, pa, lx, ly, gl, P[pa, 0], P[pa, 1], P[vl, 0], P[vl, 1], pa,
+                                    vl, PN[s0 + (k + n - 1) % n], u, tx, ty, NODE_FAN, tol, skip, ub)
     return nf, ni, -1, pops
 
 
@@ -492,14 +666,17 @@ class NavMesh(_Geometry):
     last_expanded : how many search nodes the last query expanded
     """
 
-    def __init__(self, source: Scene | World | Sequence[Obstacle], tol: Tolerance | None = None):
+    def __init__(self, source: Scene | World | Sequence[Obstacle], tol: Tolerance | None = None, *,
+                 merge: bool = True):
         super().__init__(source, tol)
         self._source = source
+        self._merge = merge
         self._fallback: VisibilityGraph | None = None
         self._lock = threading.Lock()
         self.last_expanded = 0
         self.mesh = self._build_mesh()
         self.triangles = int(self._free.sum()) if self.mesh else 0
+        self.polygons = len(self._PS) - 1 if self.mesh else 0
 
     def _build_mesh(self) -> bool:
         import pythoncdt as cdt
@@ -536,19 +713,29 @@ class NavMesh(_Geometry):
         free = depth % 2 == 1  # inside the box (one constraint crossed), not inside an obstacle
         nb_depth = np.where(TN >= 0, depth[np.maximum(TN, 0)], -1)
         NB = np.where(free[:, None] & (TN >= 0) & (nb_depth == depth[:, None]), TN, -1)
+        # the free triangles merged into convex polygons, across the longest diagonals first
+        e = P[np.roll(TV, -1, axis=1)] - P[TV]
+        length = np.hypot(e[..., 0], e[..., 1]).ravel()
+        inner = np.flatnonzero((NB >= 0).ravel())
+        order = inner[np.argsort(-length[inner], kind="stable")]
+        min_sin = max(MERGE_MIN_SIN, 1e3 * self.tol.angle)
+        PS, PV, PN, tri_poly = _polygons(P, TV, np.ascontiguousarray(NB), free, order, self._merge, min_sin)
         kind = np.concatenate([np.full(3, -9), self._kind, np.full(4, -9)])
-        self._P, self._TV, self._TN, self._NB, self._free = P, TV, TN, np.ascontiguousarray(NB), free
+        self._P, self._TV, self._TN, self._free = P, TV, TN, free
+        self._PS, self._PV, self._PN, self._tri_poly = PS, PV, PN, tri_poly
         self._corner = (kind == KIND_CONVEX) | (kind == KIND_STRAIGHT)
         self._straight = kind == KIND_STRAIGHT
         self._W = np.ascontiguousarray(np.vstack([np.zeros((3, 4)), self._wedge, np.zeros((4, 4))]))
-        # dead ends: free triangles with one free neighbour; and the search's scratch, kept reset
-        self._dead = free & ((NB >= 0).sum(axis=1) == 1)
+        # dead ends: polygons with one free neighbour; and the search's scratch, kept reset
+        npoly = len(PS) - 1
+        free_nb = np.add.reduceat((PN >= 0).astype(np.int64), PS[:-1]) if npoly else np.zeros(0, dtype=np.int64)
+        self._dead = free_nb == 1
         self._skip = self._dead.copy()
         nv = len(P)
         self._best = np.full(nv, np.inf)
         self._turn_from = np.full(2 * nv, -2, dtype=np.int64)
         self._turn_g = np.full(2 * nv, np.inf)
-        self._is_t = np.zeros(len(TV), dtype=np.bool_)
+        self._is_t = np.zeros(npoly, dtype=np.bool_)
         self._mbox = (x0, y0, x1, y1)
         # point location seeds: the lowest-numbered triangle whose centroid falls in each coarse cell
         c = P[TV].mean(axis=1)
@@ -567,7 +754,7 @@ class NavMesh(_Geometry):
         return x0 < p[0] < x1 and y0 < p[1] < y1
 
     def _near(self, p: Point) -> np.ndarray:
-        """The free triangles within tol of p."""
+        """The polygons of the free triangles within tol of p (each once, in the walk's order)."""
         x0, y0, x1, y1 = self._mbox
         ix = min(max(int((p[0] - x0) / (x1 - x0) * SEED_CELLS), 0), SEED_CELLS - 1)
         iy = min(max(int((p[1] - y0) / (y1 - y0) * SEED_CELLS), 0), SEED_CELLS - 1)
@@ -575,7 +762,9 @@ class NavMesh(_Geometry):
         if t0 < 0:
             return np.zeros(0, dtype=np.int64)
         tris = np.array(_near_tris(p[0], p[1], t0, self._P, self._TV, self._TN, self.tol.length), dtype=np.int64)
-        return tris[self._free[tris]]
+        polys = self._tri_poly[tris[self._free[tris]]]
+        _, first = np.unique(polys, return_index=True)
+        return polys[np.sort(first)]
 
     def _graph(self) -> VisibilityGraph:
         with self._lock:
@@ -597,7 +786,7 @@ class NavMesh(_Geometry):
         if not len(s_tris) or not len(t_tris):
             return self._graph().query(s, t)
         with self._lock:  # the scratch arrays are shared
-            _, ni, u, pops = _search(s[0], s[1], t[0], t[1], s_tris, t_tris, self._P, self._TV, self._NB,
+            _, ni, u, pops = _search(s[0], s[1], t[0], t[1], s_tris, t_tris, self._P, self._PS, self._PV, self._PN,
                                      self._corner, self._W, self.tol.length, self.tol.angle,
                                      MAX_NODES_PER_TRIANGLE * len(self._TV) + 100_000, self._best, self._turn_from,
                                      self._turn_g, self._is_t, self._skip, self._dead)
