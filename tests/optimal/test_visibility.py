@@ -537,7 +537,11 @@ def test_prepare_shortest_paths_answers_many_queries():
     from bugnav.world.world import World
     sc = Scene((0, 0), (7, 0), obstacles)
     assert VisibilityGraph(World(sc)).query((0, 0), (7, 0)) == sp.query((0, 0), (7, 0))
-    assert prepare_shortest_paths(World(sc)).query((0, 0), (7, 0)) == sp.query((0, 0), (7, 0))
+    # the mesh: the same length; of the two mirror-image paths (a tie) it may pick the other one
+    got = prepare_shortest_paths(World(sc)).query((0, 0), (7, 0))
+    assert got == prepare_shortest_paths(sc).query((0, 0), (7, 0))
+    assert got[0] == sp.query((0, 0), (7, 0))[0]
+    assert got[1] in (sp.query((0, 0), (7, 0))[1], [(x, -y) for x, y in sp.query((0, 0), (7, 0))[1]])
     assert shortest_path(World(sc)) == shortest_path(sc)
 
 

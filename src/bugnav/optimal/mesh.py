@@ -643,6 +643,43 @@ def _roots(ni, u):
 # --------------------------------------------------------------------------------------------------
 
 
+def _morton(q: np.ndarray) -> np.ndarray:
+    """The Z-order key of 16-bit cell coordinates q (k, 2)."""
+    out = np.zeros(len(q), dtype=np.uint64)
+    for axis in (0, 1):
+        x = q[:, axis].astype(np.uint64)
+        x = (x | (x << np.uint64(8))) & np.uint64(0x00FF00FF)
+        x = (x | (x << np.uint64(4))) & np.uint64(0x0F0F0F0F)
+        x = (x | (x << np.uint64(2))) & np.uint64(0x33333333)
+        x = (x | (x << np.uint64(1))) & np.uint64(0x55555555)
+        out |= x << np.uint64(axis)
+    return out
+
+
+def _spatial_order(P, PS, PV, PN, tri_poly):
+    """The polygons renumbered along a Z-order curve of their centroids, so that neighbours lie close in
+    memory (a search walks from polygon to neighbouring polygon; about a quarter faster on random512
+    than the triangulation's order). Only the numbering changes: the searches are the same."""
+    npoly = len(PS) - 1
+    if npoly == 0:
+        return PS, PV, PN, tri_poly
+    sizes = np.diff(PS)
+    c = np.add.reduceat(P[PV], PS[:-1], axis=0) / sizes[:, None]
+    lo = c.min(axis=0)
+    span = max(float((c.max(axis=0) - lo).max()), 1e-300)
+    q = np.clip((c - lo) / span * 65535.0, 0.0, 65535.0).astype(np.int64)
+    perm = np.argsort(_morton(q), kind="stable")
+    inv = np.empty(npoly, dtype=np.int64)
+    inv[perm] = np.arange(npoly)
+    new_sizes = sizes[perm]
+    NPS = np.concatenate([[0], np.cumsum(new_sizes)]).astype(np.int64)
+    idx = np.repeat(PS[perm] - NPS[:-1], new_sizes) + np.arange(NPS[-1])
+    NPN = PN[idx]
+    NPN = np.where(NPN >= 0, inv[np.maximum(NPN, 0)], -1)
+    NT = np.where(tri_poly >= 0, inv[np.maximum(tri_poly, 0)], -1)
+    return NPS, np.ascontiguousarray(PV[idx]), np.ascontiguousarray(NPN), NT
+
+
 class NavMesh(_Geometry):
     """Exact shortest paths among a set of obstacles by Polyanya over a triangulation of the free space.
 
@@ -720,6 +757,7 @@ class NavMesh(_Geometry):
         order = inner[np.argsort(-length[inner], kind="stable")]
         min_sin = max(MERGE_MIN_SIN, 1e3 * self.tol.angle)
         PS, PV, PN, tri_poly = _polygons(P, TV, np.ascontiguousarray(NB), free, order, self._merge, min_sin)
+        PS, PV, PN, tri_poly = _spatial_order(P, PS, PV, PN, tri_poly)
         kind = np.concatenate([np.full(3, -9), self._kind, np.full(4, -9)])
         self._P, self._TV, self._TN, self._free = P, TV, TN, free
         self._PS, self._PV, self._PN, self._tri_poly = PS, PV, PN, tri_poly

@@ -32,8 +32,9 @@ from numba import njit
 from bugnav.geometry.grid import SegmentGrid, slab_cols, slab_rows
 from bugnav.geometry.polygons import clean_ring, oriented, ring_neighbours
 from bugnav.geometry.tolerance import Tolerance
+from bugnav.world.arrays import SceneArrays
 from bugnav.world.scene import Obstacle, Point, Scene
-from bugnav.world.world import World
+from bugnav.world.world import World, _world_order
 
 # The interior wedge of the obstacle at a vertex, swept counter-clockwise from the outgoing edge
 # direction ("out") to the direction back along the incoming edge ("back").
@@ -703,11 +704,15 @@ def _rings_and_tol(source: Scene | World | Sequence[Obstacle],
         obstacles = [o if isinstance(o, Obstacle) else Obstacle.of(o) for o in source]
         p0 = obstacles[0].shell[0] if obstacles else (0.0, 0.0)
         scene = Scene(start=p0, goal=p0, obstacles=obstacles)
-    if tol is None:
-        tol = Tolerance.for_points(scene.points())
-    rings = [oriented(clean_ring(raw, tol.length), hole=ri > 0)
-             for obs in scene.obstacles for ri, raw in enumerate(obs.rings)]
-    return rings, tol
+    a = SceneArrays.of(scene)
+    if tol is not None and tol != a.tol:
+        rings = [oriented(clean_ring(raw, tol.length), hole=ri > 0)
+                 for obs in scene.obstacles for ri, raw in enumerate(obs.rings)]
+        return rings, tol
+    idx, sizes = _world_order(a)  # World's vectorised pass: bit for bit clean_ring + oriented, ring by ring
+    pts = a.points[idx]
+    bounds = np.concatenate([[0], np.cumsum(sizes)]).tolist()
+    return [pts[bounds[k]:bounds[k + 1]] for k in range(len(sizes))], a.tol
 
 
 class _Geometry:
