@@ -16,6 +16,7 @@ from shapely.geometry import LineString, Polygon
 from bugnav.geometry.segments import polyline_length
 from bugnav.optimal import FullVisibilityGraph, NavMesh, VisibilityGraph, prepare_shortest_paths
 from bugnav.world.scene import Obstacle, Scene
+from bugnav.world.validate import validate_scene
 from tests.adversarial import adversarial_scenes
 from tests.optimal.test_visibility import (
     _grid_scene,
@@ -164,6 +165,124 @@ def test_the_mesh_covers_the_free_space_exactly():
     assert area.sum() == pytest.approx((x1 - x0) * (y1 - y0) - material.area, rel=1e-9)
     cents = shapely.points(tri.mean(axis=1))
     assert not shapely.contains(material, cents).any()
+
+
+def _assert_convex_partition(sc: Scene, mesh: NavMesh) -> None:
+    """The merged polygons: counter-clockwise and strictly convex (every vertex turns left; no merge
+    makes a vertex within the merge's sine of straight: there are no more such vertices in polygons
+    than the triangles had), their areas adding up to the box's less the obstacles' (shapely), none overlapping
+    an obstacle; each edge's neighbour has the same edge reversed, with this polygon across it; every
+    free triangle lies in its polygon; and the polygons are fewer than the triangles they came from."""
+    from bugnav.optimal.mesh import MERGE_MIN_SIN
+
+    P, PS, PV, PN = mesh._P, mesh._PS, mesh._PV, mesh._PN
+    min_sin = max(MERGE_MIN_SIN, 1e3 * mesh.tol.angle)
+    edge_of = {}
+    area = 0.0
+    polys = []
+    flat = 0
+    for p in range(mesh.polygons):
+        ids = PV[PS[p]:PS[p + 1]]
+        ring = P[ids]
+        n = len(ids)
+        assert n >= 3
+        for k in range(n):
+            y, a, x = ring[k - 1], ring[k], ring[(k + 1) % n]
+            u, w = a - y, x - a
+            turn = u[0] * w[1] - u[1] * w[0]
+            assert turn > 0.0, (p, k)
+            if n > 3 and u @ w > 0.0 and turn <= min_sin * math.hypot(*u) * math.hypot(*w):
+                flat += 1  # a vertex within the merge's sine of straight: only one a triangle already had
+            edge_of[(int(ids[k]), int(ids[(k + 1) % n]))] = (p, int(PN[PS[p] + k]))
+        poly = Polygon(ring)
+        assert poly.is_valid and poly.exterior.is_ccw
+        area += poly.area
+        polys.append(poly)
+    for (a, b), (p, q) in edge_of.items():
+        if q >= 0:
+            assert edge_of[(b, a)] == (q, p), (a, b)
+        else:
+            assert (b, a) not in edge_of or edge_of[(b, a)][1] == -1
+    x0, y0, x1, y1 = mesh._mbox
+    material = shapely.union_all([Polygon(o.shell, o.holes) for o in sc.obstacles])
+    assert area == pytest.approx((x1 - x0) * (y1 - y0) - material.area, rel=1e-9)
+    assert not any(shapely.contains(material, pg.representative_point()) for pg in polys)
+    for t in np.flatnonzero(mesh._free):
+        c = shapely.Point(P[mesh._TV[t]].mean(axis=0))
+        assert polys[mesh._tri_poly[t]].buffer(1e-9 * max(1.0, x1 - x0)).contains(c)
+    assert mesh.polygons <= mesh.triangles
+    tri = P[mesh._TV[mesh._free]]
+    u, w = tri - np.roll(tri, 1, axis=1), np.roll(tri, -1, axis=1) - tri
+    turn = u[..., 0] * w[..., 1] - u[..., 1] * w[..., 0]
+    tri_flat = ((turn <= min_sin * np.hypot(u[..., 0], u[..., 1]) * np.hypot(w[..., 0], w[..., 1]))
+                & ((u * w).sum(axis=2) > 0)).sum()
+    assert flat <= tri_flat
+
+
+def _collinear_comb(seed: int) -> Scene:
+    """Teeth standing on one line (every bottom vertex collinear: a merge there would leave a 180 degree
+    vertex), slits between them from 1e-2 down to 1e-7 wide, a long thin bar above them (slivers), a
+    room round it all, and an island whose corner comes within 1e-7 of the room's inner wall; rotated, scaled and shifted by the seed."""
+    rng = np.random.default_rng(seed)
+    widths = [10.0 ** -int(rng.integers(2, 8)) for _ in range(6)]
+    teeth, x = [], 0.0
+    for k, gap in enumerate(widths):
+        w = float(rng.uniform(0.3, 1.0))
+        teeth.append(_square(x, 0.0, x + w, float(rng.uniform(0.5, 2.0))) if k % 2 else
+                     [(x, 0.0), (x + w, 0.0), (x + w / 2, float(rng.uniform(0.5, 2.0)))])
+        x += w + gap
+    bar = _square(0.0, 2.5, x, 2.5 + 10.0 ** -int(rng.integers(2, 5)))
+    room = (_square(-3.0, -3.0, x + 3.0, 6.0), _square(-2.0, -2.0, x + 2.0, 5.0))
+    island = [(x + 1.0, 3.0), (x + 2.0 - 1e-7, 3.5), (x + 1.0, 4.0)]
+    ang, scale, shift = float(rng.uniform(0, 2 * math.pi)), 10.0 ** float(rng.uniform(-1, 2)), rng.uniform(-1e2, 1e2, 2)
+    c, s_ = math.cos(ang), math.sin(ang)
+
+    def f(p):
+        return (scale * (c * p[0] - s_ * p[1]) + shift[0], scale * (s_ * p[0] + c * p[1]) + shift[1])
+
+    obstacles = [Obstacle.of([f(v) for v in r]) for r in [*teeth, bar, island]]
+    obstacles.append(Obstacle.of([f(v) for v in room[0]], [[f(v) for v in room[1]]]))
+    sc = Scene(f((-1.0, 1.0)), f((x + 1.0, 1.0)), obstacles, name=f"collinear-comb-{seed}")
+    validate_scene(sc)  # a valid scene: every slit wider than the tolerance
+    return sc
+
+
+@settings(max_examples=25, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 2**32 - 1))
+def test_merged_polygons_partition_the_free_space(seed):
+    for sc in (_random_room_scene(seed), _with_collinear_vertices(_grid_scene(seed)), _collinear_comb(seed)):
+        mesh = NavMesh(sc)
+        assert mesh.mesh
+        _assert_convex_partition(sc, mesh)
+
+
+@settings(max_examples=30, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 2**32 - 1))
+def test_collinear_teeth_slits_and_slivers_equal_the_full_graph(seed):
+    assert_mesh_equals_full(_collinear_comb(seed), seed)
+
+
+@settings(max_examples=30, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@given(sc=st.one_of(adversarial_scenes(), hard_scenes()), seed=st.integers(0, 2**32 - 1))
+def test_merged_and_unmerged_meshes_give_the_same_lengths(sc, seed):
+    # the search over the merged polygons and over the bare triangles (one polygon each) agree
+    if sc is None:
+        return
+    merged, bare = NavMesh(sc), NavMesh(sc, merge=False)
+    assert bare.polygons == bare.triangles and merged.polygons <= bare.polygons
+    for s, t in _query_sequence(sc, np.random.default_rng(seed), n_random=4):
+        assert _same_length(merged.query(s, t)[0], bare.query(s, t)[0]), (sc.name, s, t)
+
+
+def test_merging_cuts_the_polygons_and_the_search():
+    # a field of squares: the free triangles merge into about half as many polygons; the same length
+    # with fewer search nodes expanded
+    sc = Scene((-1, 0.5), (20, 9.5), [_square(2 * i, 2 * j, 2 * i + 1, 2 * j + 1) for i in range(10) for j in range(5)])
+    merged, bare = NavMesh(sc), NavMesh(sc, merge=False)
+    assert merged.polygons < 0.75 * merged.triangles
+    a, b = merged.query(sc.start, sc.goal), bare.query(sc.start, sc.goal)
+    assert a[0] == pytest.approx(b[0], rel=1e-12)
+    assert merged.last_expanded < bare.last_expanded
 
 
 def test_prepared_scene_and_shortest_path_use_the_mesh():
