@@ -181,7 +181,7 @@ _MAP_RUN = textwrap.dedent("""
         later.append(time.perf_counter() - a)
         expanded.append(sp.last_expanded)
     out = dict(vertices=sum(len(r) for o in scenes[0].obstacles for r in o.rings), nodes=len(sp.nodes),
-               triangles=sp.triangles, load=t1 - t0, prep=t2 - t1, first=t3 - t2,
+               triangles=sp.triangles, polygons=sp.polygons, load=t1 - t0, prep=t2 - t1, first=t3 - t2,
                later_median=statistics.median(later), later_max=max(later), queries=len(scenes),
                exp_median=statistics.median(expanded), exp_max=max(expanded),
                base_mb=base / 1024, peak_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
@@ -213,7 +213,8 @@ def bench_maps(names: list[str], n_queries: int, runs: int, full: bool, check: i
     print(f"\nMovingAI maps, each run in a fresh process (median of {runs} processes); the first query is the "
           f"longest of {which}, 'later' = median and max over the others on the same prepared map; 'exp.' = "
           f"search nodes expanded (median, max); seconds unless marked")
-    hdr = (f"{'map':>15} {'vertices':>8} {'tris':>6} {'queries':>7} {'load':>6} {'prep':>6} {'1st query':>9} "
+    hdr = (f"{'map':>15} {'vertices':>8} {'tris':>6} {'polys':>6} {'queries':>7} {'load':>6} {'prep':>6} "
+           f"{'1st query':>9} "
            f"{'prep+1st':>8} {'later ms':>9} {'(max)':>7} {'exp.':>6} {'(max)':>6} {'peak MB':>7} {'(base)':>6} "
            f"{'checked vs':>14} {'same bits':>9} {'worst rel':>9}")
     print(hdr)
@@ -234,6 +235,7 @@ def bench_maps(names: list[str], n_queries: int, runs: int, full: bool, check: i
             return statistics.median(x[key] for x in res)
 
         line = (f"{name.removesuffix('.map'):>15} {res[0]['vertices']:>8} {res[0]['triangles']:>6} "
+                f"{res[0]['polygons']:>6} "
                 f"{res[0]['queries']:>7} {med('load'):>6.2f} {med('prep'):>6.2f} {med('first'):>9.3f} "
                 f"{med('prep') + med('first'):>8.2f} {1e3 * med('later_median'):>9.2f} {1e3 * med('later_max'):>7.1f} "
                 f"{int(med('exp_median')):>6} {int(med('exp_max')):>6} {med('peak_mb'):>7.0f} {med('base_mb'):>6.0f}")

@@ -220,9 +220,10 @@ def _assert_convex_partition(sc: Scene, mesh: NavMesh) -> None:
 
 
 def _collinear_comb(seed: int) -> Scene:
-    """Teeth standing on one line (every bottom vertex collinear: a merge there would leave a 180 degree
-    vertex), slits between them from 1e-2 down to 1e-7 wide, a long thin bar above them (slivers), a
-    room round it all, and an island whose corner comes within 1e-7 of the room's inner wall; rotated, scaled and shifted by the seed."""
+    """Teeth standing on one line (every bottom vertex collinear: a merge there would leave a 180
+    degree vertex), slits between them from 1e-2 down to 1e-7 wide, a long thin bar above them
+    (slivers), a room round it all, and an island whose corner comes within 1e-7 of the room's inner
+    wall; rotated, scaled and shifted by the seed."""
     rng = np.random.default_rng(seed)
     widths = [10.0 ** -int(rng.integers(2, 8)) for _ in range(6)]
     teeth, x = [], 0.0

@@ -2,15 +2,16 @@
 
 The free space is triangulated once (a constrained Delaunay triangulation of the obstacles' edges
 inside a box around them, ``pythoncdt``; the triangles inside obstacles are told apart by their
-depth, the number of constraint edges between them and the outside). A query is Polyanya's search
-(Cui, Harabor & Grastien, IJCAI 2017): a search node is a *root* (S, or an obstacle vertex the path
-turns at) and an *interval* of a mesh edge that the root sees, with the triangle behind it; its f
-value is the length to the root plus a lower bound on the rest through the interval (the target
-reflected across the interval's line when it lies on the root's side). Expanding a node projects
-the interval through its triangle: the parts of the triangle's other edges inside the cone from the
-root are *observable* successors (same root); the parts outside the cone, behind an interval end
-that is an obstacle corner, are *non-observable* successors rooted at that corner. A node whose
-root is a vertex of its triangle (a "fan": the path just turned there) sees the whole triangle.
+depth, the number of constraint edges between them and the outside), and the free triangles are
+merged into convex polygons (:func:`_polygons`). A query is Polyanya's search (Cui, Harabor &
+Grastien, IJCAI 2017): a search node is a *root* (S, or an obstacle vertex the path turns at) and an
+*interval* of a mesh edge that the root sees, with the polygon behind it; its f value is the length
+to the root plus a lower bound on the rest through the interval (the target reflected across the
+interval's line when it lies on the root's side). Expanding a node projects the interval through
+its polygon: the parts of the polygon's far edges inside the cone from the root are *observable*
+successors (same root); the parts outside the cone, behind an interval end that is an obstacle
+corner, are *non-observable* successors rooted at that corner. A node whose root is a vertex of its
+polygon (a "fan": the path just turned there) sees the whole polygon.
 Roots reached again with a longer g are pruned (Polyanya's root-level pruning). Every turn is at an
 obstacle vertex, so the answer is the reduced visibility graph's (:mod:`bugnav.optimal.visibility`)
 shortest path; ``docs/optimal.md`` says what is compared with what, and how.
@@ -686,7 +687,8 @@ class NavMesh(_Geometry):
     ``NavMesh(scene)`` (or a :class:`World`, or a sequence of :class:`Obstacle`) prepares the geometry
     of :class:`~bugnav.optimal.visibility.VisibilityGraph` (vertex arrays, wedges, the edge grid for the
     exact segment test) and a constrained Delaunay triangulation of the obstacles' edges inside a box
-    around them (:data:`BOX_MARGIN`); :meth:`query` searches it (module docstring). Nothing is kept
+    around them (:data:`BOX_MARGIN`), its free triangles merged into convex polygons (``merge=False``:
+    one polygon per triangle); :meth:`query` searches them (module docstring). Nothing is kept
     between queries: each costs what its own search expands, and the answers do not depend on the
     order of the queries.
 
@@ -700,6 +702,7 @@ class NavMesh(_Geometry):
     nodes : (m, 2) array, the convex vertices (the reduced visibility graph's nodes)
     mesh : whether the triangulation was built
     triangles : the number of free triangles
+    polygons : the number of convex polygons they were merged into
     last_expanded : how many search nodes the last query expanded
     """
 
@@ -842,10 +845,10 @@ def prepare_shortest_paths(source: Scene | World | Sequence[Obstacle], tol: Tole
     """The prepared shortest-path structure of a scene (or World, or obstacles): an object whose
     ``.query(start, goal) -> (length, path)`` answers any number of queries on those obstacles.
 
-    It is a :class:`NavMesh`: the free space triangulated once (O(n log n)), then each query a
-    Polyanya search over the triangles, whose answers are the reduced visibility graph's shortest
-    paths (:mod:`bugnav.optimal.visibility`; see ``docs/optimal.md``). The stable entry point for
-    prepared scenes.
+    It is a :class:`NavMesh`: the free space triangulated once (O(n log n)) and merged into convex
+    polygons, then each query a Polyanya search over the polygons, whose answers are the reduced
+    visibility graph's shortest paths (:mod:`bugnav.optimal.visibility`; see ``docs/optimal.md``).
+    The stable entry point for prepared scenes.
 
     >>> from bugnav.world.scene import Scene
     >>> sp = prepare_shortest_paths(Scene((0, 0), (4, 0), [[(1, -1), (3, -1), (3, 1), (1, 1)]]))
