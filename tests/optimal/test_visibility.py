@@ -676,3 +676,27 @@ def test_random512_paths_are_valid_and_bounded():
         assert length == pytest.approx(polyline_length(path), rel=1e-12)
         for a, b in zip(path, path[1:], strict=False):
             assert not len(tree.query(LineString([a, b]), predicate="intersects")), (sc.name, a, b)
+
+
+@settings(max_examples=40, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 2**32 - 1))
+def test_in_obstacle_through_the_grid_equals_the_scan_of_every_edge(seed):
+    # the grid's point-in-material test against the plain scan of every edge, on random points and on
+    # points at 0, 0.5, 0.99, 1.01 and 3 tolerances from vertices and edge midpoints (the boundary rule)
+    from bugnav.optimal.visibility import _in_material
+
+    rng = np.random.default_rng(seed)
+    sc = (_random_room_scene, _grid_scene, lambda s: _with_collinear_vertices(_grid_scene(s)))[seed % 3](seed)
+    g = VisibilityGraph(sc)
+    v, nxt, tol = g._verts, g._nxt, g.tol.length
+    lo, hi = v.min(axis=0), v.max(axis=0)
+    pts = [rng.uniform(lo - 1, hi + 1) for _ in range(100)]
+    for k in rng.integers(0, len(v), 60):
+        a, b = v[k], v[nxt[k]]
+        for d in (0.0, 0.5 * tol, 0.99 * tol, 1.01 * tol, 3 * tol):
+            off = rng.normal(size=2)
+            off /= np.hypot(*off)
+            pts += [a + d * off, (a + b) / 2 + d * off, np.array([a[0], a[1] + d])]
+    for p in pts:
+        x, y = float(p[0]), float(p[1])
+        assert g.in_obstacle((x, y)) == _in_material(x, y, v, nxt, tol), (sc.name, x, y)

@@ -189,6 +189,48 @@ def _in_material(px, py, verts, nxt, tol):
 
 
 @njit(cache=True)
+def _in_material_grid(px, py, verts, nxt, gx0, gy0, cs, nx, ny, cstart, cedge, tol):
+    """:func:`_in_material` through the edge grid, the same answer: an edge within tol of p is
+    registered in p's cell (edges are registered widened by 2 tol), and the edges the ray from p to
+    the right crosses are those of p's row from p's column on, each counted in the cell that holds
+    its crossing. A p outside the grid's box is left to the scan."""
+    if not (gx0 <= px < gx0 + nx * cs and gy0 <= py < gy0 + ny * cs):
+        return _in_material(px, py, verts, nxt, tol)
+    c0 = min(int(math.floor((px - gx0) / cs)), nx - 1)
+    row = min(int(math.floor((py - gy0) / cs)), ny - 1)
+    k = row * nx + c0
+    for q in range(cstart[k], cstart[k + 1]):
+        i = cedge[q]
+        j = nxt[i]
+        x0 = verts[i, 0]
+        y0 = verts[i, 1]
+        ex = verts[j, 0] - x0
+        ey = verts[j, 1] - y0
+        ee = ex * ex + ey * ey
+        t = ((px - x0) * ex + (py - y0) * ey) / ee
+        t = min(1.0, max(0.0, t))
+        qx = x0 + t * ex - px
+        qy = y0 + t * ey - py
+        if qx * qx + qy * qy <= tol * tol:
+            return False  # on the boundary: touching, not inside
+    inside = False
+    for c in range(c0, nx):
+        k = row * nx + c
+        for q in range(cstart[k], cstart[k + 1]):
+            i = cedge[q]
+            j = nxt[i]
+            x0 = verts[i, 0]
+            y0 = verts[i, 1]
+            x1 = verts[j, 0]
+            y1 = verts[j, 1]
+            if (y0 > py) != (y1 > py):
+                xc = x0 + (py - y0) * (x1 - x0) / (y1 - y0)
+                if xc > px and min(max(int(math.floor((xc - gx0) / cs)), 0), nx - 1) == c:
+                    inside = not inside
+    return inside
+
+
+@njit(cache=True)
 def _tangent(i, wx, wy, wedge, kind, eps):
     """True iff the line through vertex i with unit direction w does not enter the obstacle at i."""
     ox = wedge[i, 0]
@@ -773,6 +815,10 @@ class _Geometry:
         """True iff the segment ab does not enter any obstacle's interior (grazing allowed)."""
         if self.in_obstacle(a) or self.in_obstacle(b):
             return False
+        return self._segment_clear(a, b)
+
+    def _segment_clear(self, a: Point, b: Point) -> bool:
+        """:meth:`segment_free` for ends known not to lie in material."""
         g = self._geom()
         stamp = np.full(len(self._verts), -1, dtype=np.int64)
         ax, ay, bx, by = float(a[0]), float(a[1]), float(b[0]), float(b[1])
@@ -780,13 +826,17 @@ class _Geometry:
 
     def in_obstacle(self, p: Point) -> bool:
         """True iff p lies strictly inside an obstacle (a point on a boundary is free)."""
-        return bool(_in_material(float(p[0]), float(p[1]), self._verts, self._nxt, self.tol.length))
+        gx0, gy0, cs, nx, ny, cstart, cedge = self._grid
+        if not len(self._verts):
+            return False
+        return bool(_in_material_grid(float(p[0]), float(p[1]), self._verts, self._nxt, gx0, gy0, cs, nx, ny,
+                                      cstart, cedge, self.tol.length))
 
     def _trivial(self, s: Point, t: Point) -> tuple[float, list[Point]] | None:
         """The answer when no graph search is needed: S or T in material, or ST itself free."""
         if self.in_obstacle(s) or self.in_obstacle(t):
             return math.inf, []
-        if self.segment_free(s, t):
+        if self._segment_clear(s, t):
             path = [s, t]
             return _polyline_length(path), path
         return None
