@@ -308,7 +308,9 @@ def test_mesh_equals_full_graph_on_movingai_maps(name, limit):
     scenes_ = load_movingai(m, s, limit=limit)
     mesh = NavMesh(scenes_[0])
     full = FullVisibilityGraph(scenes_[0])
-    assert mesh.mesh
+    assert mesh.mesh and mesh.polygons < 0.7 * mesh.triangles
+    if mesh.polygons < 2000:  # arena, den009d: the merged polygons checked one by one
+        _assert_convex_partition(scenes_[0], mesh)
     for sc in scenes_:
         got = mesh.query(sc.start, sc.goal)
         assert _same_length(got[0], full.query(sc.start, sc.goal)[0]), sc.name
