@@ -14,9 +14,11 @@ filled), then the measured ones. Columns:
 
 * runs/s: runs computed / wall time of ``run_sweep`` (suite resolution included), median of the repeats;
 * runs per CPU s: -j 1, the process's CPU time; -j 2, the CPU time of every process of the sweep (the
-  parent, the workers and the forkserver, read from ``/proc`` before the workers stop); "if CPU-bound"
-  is 2 x CPU(-j 1) / CPU(-j 2), the ratio two idle cores would give if the start-up overlapped the work
-  (an upper bound; the forkserver's start-up is serial);
+  parent, the workers and - where one is used, not on Linux since the workers are forks of the sweep -
+  the forkserver, read from ``/proc`` before the workers stop); "if CPU-bound" is 2 x CPU(-j 1) /
+  CPU(-j 2), the ratio two idle cores would give if the start-up overlapped the work (an upper bound:
+  the kernels' loading before the first fork is serial);
+* CPU s: the whole sweep's CPU time, -j 1 / -j 2 (all processes; of it, the -j 2 parent's own);
 * first result: from the ``run_sweep`` call to the first finished run (the progress callback; -j 1 also
   in the process's CPU time, which the machine's load does not stretch), and
   ``bugnav bench`` from process start to the first line in the results file (which is written at most
@@ -309,6 +311,8 @@ def main() -> None:
                      f"{statistics.median(cpu1):.0f}",
                      f"{statistics.median(r2):.0f} ({min(r2):.0f}-{max(r2):.0f})", f"{ratio:.2f}x",
                      f"{statistics.median(runs / c for c in cpu2):.0f}", f"{bound:.2f}x",
+                     f"{statistics.median(g['cpu'] for g in g1):.2f} / {statistics.median(cpu2):.2f} "
+                     f"({statistics.median(g['cpu'] for g in g2):.2f})",
                      f"{statistics.median(g['first'] for g in g1):.2f} / "
                      f"{statistics.median(g['first_cpu'] for g in g1):.2f} / "
                      f"{statistics.median(g['first'] for g in g2):.2f} s",
@@ -317,7 +321,7 @@ def main() -> None:
                      f"{total - per('planner') - per('truth'):.2f}"])
     print(f"\n{spec} x 9 point planners; median (min-max) of {a.repeat} sweeps per column, interleaved")
     print(table(["code", "runs", "-j 1 runs/s", "-j 1 runs per CPU s", "-j 2 runs/s", "-j 2 / -j 1",
-                 "-j 2 runs per CPU s (all processes)", "-j 2 / -j 1 if CPU-bound",
+                 "-j 2 runs per CPU s (all processes)", "-j 2 / -j 1 if CPU-bound", "CPU s -j 1 / -j 2 (parent)",
                  "first result -j 1 wall / CPU / -j 2 wall (API)", "first line (bugnav bench)",
                  "ms per run -j 1 = planner + truth + rest"], rows))
     print(f"\nload average after: {load()}")

@@ -4,11 +4,23 @@ workers, signals - are tested through the command line in tests/bench/test_runne
 from __future__ import annotations
 
 import os
+import signal
+import sys
+from pathlib import Path
 
+import pytest
+
+from bugnav.bench import pool as P
+from bugnav.bench import results as R
 from bugnav.bench.jobs import PlannedRun, SceneJob, died_record
 from bugnav.bench.pool import WorkerPool
+from bugnav.bench.runner import run_sweep
+from bugnav.bench.suites import Suite, SuiteScene
 from bugnav.world.scene import Scene
-from tests.bench.fake_backend import FAKE_NAME
+from tests.bench.fake_backend import FAKE_NAME, FakeBackend
+
+LINUX = sys.platform.startswith("linux")
+METHODS = ["fork", "forkserver"] if LINUX else [P.START_METHOD]
 
 
 def _job(i: int) -> SceneJob:
@@ -18,8 +30,9 @@ def _job(i: int) -> SceneJob:
     return SceneJob(sc, [r])
 
 
-def test_the_pool_runs_every_task_once_in_other_processes_and_shuts_down():
-    pool = WorkerPool(2, FAKE_NAME, died_record=died_record)
+@pytest.mark.parametrize("method", METHODS)
+def test_the_pool_runs_every_task_once_in_other_processes_and_shuts_down(method):
+    pool = WorkerPool(2, FAKE_NAME, died_record=died_record, start_method=method)
     truths, records = [], []
     try:
         pool.run([[_job(0), _job(1)], [_job(2)]], lambda job, info: truths.append(job.scene.name), records.append)
@@ -31,3 +44,72 @@ def test_the_pool_runs_every_task_once_in_other_processes_and_shuts_down():
     assert sorted(r["key"] for r in records) == ["k0", "k1", "k2"]
     assert {r["path_length"] for r in records} == {10.0, 11.0, 12.0}  # the fake's greedy: D, no obstacle
     assert not pool.deaths
+
+
+def test_linux_forks_its_workers_from_the_sweep():
+    assert P.START_METHOD == ("fork" if LINUX else P.START_METHOD)
+    with pytest.raises(P.PoolError, match="'nonsense' is not available"):
+        WorkerPool(1, FAKE_NAME, start_method="nonsense")
+
+
+def test_the_status_word_round_trips_and_names_its_task():
+    for forked in (True, False):
+        st = P._Status(P._Status.new(P._context("spawn"), forked))
+        assert st.get(0) is None  # never set
+        st.set(7, 3, P.RUN, 5)
+        assert st.get(7) == (3, P.RUN, 5)
+        assert st.get(8) is None  # about another task
+        st.set(2**20 + 7, 0xFFFF, P.LOAD, 0xFFFFFF)
+        assert st.get(7) == (0xFFFF, P.LOAD, 0xFFFFFF)
+
+
+class FdBackend(FakeBackend):
+    """FAKE, whose runs also say which files the worker process has open (``/proc/self/fd``) and
+    which signal handlers it has."""
+
+    def run_point(self, scene, planner, **params):
+        res = super().run_point(scene, planner, **params)
+        fds = {}
+        for fd in os.listdir("/proc/self/fd"):
+            try:
+                fds[fd] = os.readlink(f"/proc/self/fd/{fd}")
+            except OSError:
+                pass
+        res.reason = repr((fds, signal.getsignal(signal.SIGTERM) == signal.SIG_DFL,
+                           signal.getsignal(signal.SIGINT) == signal.SIG_IGN, os.getpid()))
+        return res
+
+
+FD_BACKEND = FdBackend()
+
+
+@pytest.mark.skipif(not LINUX, reason="the fork start and /proc are Linux's")
+def test_a_forked_worker_holds_neither_the_results_file_nor_its_lock(tmp_path):
+    """The workers are forks of the sweep, which holds the results file and its lock open: a worker
+    has let both go (they point at /dev/null), holds no file of the sweep's, and has default SIGTERM
+    (the sweep's handler would raise in it) with SIGINT ignored."""
+    out = tmp_path / "r.jsonl"
+    extra = open(tmp_path / "other-file.txt", "w")  # a file the sweep has open: not the workers'
+    try:
+        suite = Suite("s", "s", tuple(SuiteScene(Scene((0, 0), (10 + i, 0), [], name=f"sc{i}"), f"sc{i}", "hand")
+                                      for i in range(4)))
+        run_sweep([suite], out, planners="greedy", jobs=2, backend="tests.bench.test_pool:FD_BACKEND",
+                  chunk_runs=1)
+    finally:
+        extra.close()
+    recs = R.read_results(out).records
+    assert len(recs) == 4
+    pids = set()
+    for rec in recs:
+        fds, term_default, int_ignored, pid = eval(rec["reason"])  # noqa: S307 - our own repr
+        pids.add(pid)
+        targets = set(fds.values())
+        assert str(out) not in targets and str(R.lock_path(out)) not in targets
+        assert str(tmp_path / "other-file.txt") not in targets
+        assert not any(t.startswith(str(tmp_path)) for t in targets), targets
+        # besides stdio: its two pipes, its exit sentinel, /dev/null and what it opened itself
+        others = [t for fd, t in fds.items() if int(fd) > 2 and not t.startswith(("pipe:", "socket:", "/dev/null",
+                                                                                    "anon_inode:", "/proc/"))]
+        assert not [t for t in others if not t.startswith(str(Path(sys.prefix)))], others
+        assert term_default and int_ignored
+    assert os.getpid() not in pids and len(pids) >= 1

@@ -243,6 +243,27 @@ def test_a_killed_worker_is_replaced_its_run_retried_or_recorded_failed(tmp_path
     assert len(died) == 3 and sum("recorded as failed" in n for n in died) == 1
 
 
+def test_a_worker_killed_after_unsent_runs_blames_only_the_run_it_was_on(tmp_path):
+    """A worker sends its finished runs in batches, so when it dies some finished runs have not
+    reached the sweep: they are redone, not blamed. Here the killing run is the second of its scene
+    (greedy finished before it, unsent) in a task of several scenes: only walker on sc3 is recorded
+    failed (after 2 deaths), greedy on sc3 and every earlier scene are reached, each run once."""
+    scenes = [SuiteScene(Scene((0, 0), (10 + i, 0), [], name=f"sc{i}",
+                               meta={"kill": str(tmp_path / "always"), "always": True} if i == 3 else {}),
+                         f"sc{i}", "hand") for i in range(5)]
+    out = tmp_path / "r.jsonl"
+    st = run_sweep([Suite("k", "k", tuple(scenes))], out, planners="greedy,walker", jobs=2, backend=FAULTY_NAME,
+                   chunk_runs=10)
+    recs = {(r["scene"], r["planner"]): r for r in assert_complete_once(out, 10)}
+    assert st.computed == 10 and st.failed == 1
+    dead = recs[("sc3", "walker")]
+    assert dead["worker_died"] is True and dead["reachable"] is True and dead["optimal_length"] == 13.0
+    assert dead["reason"] == "error: the worker process died while running it (killed by SIGKILL; 2 attempts)"
+    assert all(r["outcome"] == "reached" for k, r in recs.items() if k != ("sc3", "walker")), recs
+    died = [n for n in st.notes if n.startswith("a worker process died")]
+    assert len(died) == 2 and all("during the run walker on k/sc3" in n for n in died), died
+
+
 # ------------------------------------------------------------------------------------------- locks
 
 

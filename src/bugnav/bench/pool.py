@@ -5,8 +5,24 @@ run by run.
 the results file's lock included), keeps them alive when its parent is killed with SIGKILL, and
 breaks the whole pool without saying which task killed a worker. This pool instead:
 
-* starts workers with the ``spawn`` method: a fresh interpreter that inherits no descriptor but the
-  two pipes it is given (no lock, no results file);
+* on Linux *forks* each worker from the sweep itself (:data:`START_METHOD` ``"fork"``): the worker
+  starts in milliseconds with every module the sweep has imported, so no second interpreter imports
+  bugnav and numba (the forkserver's 1.2-1.3 s of CPU, which made ``-j 2`` slower than two cores and
+  its first result late). A fork copies the sweep's descriptors and only its calling thread, so the
+  worker first makes itself clean (:func:`_clean_after_fork`): every descriptor but its two pipes and
+  stdio is pointed at ``/dev/null`` (the results file and its lock are not held by any worker; a
+  stale object that closes an old descriptor closes a ``/dev/null``, never a file the worker opened
+  since), SIGTERM/SIGHUP go back to their defaults and the signal mask is emptied, and
+  ``sys.stdout``/``sys.stderr`` are new objects (a lock that the sweep's progress thread held at the
+  fork is not the worker's). Nothing else of the sweep's other threads is touched by a worker: it
+  runs only :func:`worker_main` (the planners and numba's kernels, loaded from numba's on-disk cache
+  by the worker itself; bugnav starts no numba thread pool before a sweep's workers) and leaves by
+  ``os._exit`` (no inherited ``atexit`` handler, no second flush of the sweep's buffers). The sweep's
+  objects are frozen out of the garbage collector while it forks (``gc.freeze``), so a worker's
+  collections do not copy the sweep's memory page by page;
+* elsewhere starts workers with the ``forkserver`` (or ``spawn``) method: a fresh interpreter that
+  inherits no descriptor but the two pipes it is given (its preload, :data:`PRELOAD`, imports bugnav
+  and warms the point sweep's kernels once);
 * makes every worker die with the sweep: on Linux a parent-death signal (``prctl(PR_SET_PDEATHSIG,
   SIGKILL)`` through ctypes, from the kernel, even while the worker is deep in a computation) and,
   everywhere, a watchdog thread that waits on a *lifeline* pipe whose only write end the parent holds:
@@ -25,12 +41,14 @@ breaks the whole pool without saying which task killed a worker. This pool inste
 from __future__ import annotations
 
 import contextlib
+import gc
 import multiprocessing
 import os
 import signal
 import sys
 import threading
 import time
+import warnings
 from collections import deque
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -45,6 +63,45 @@ MAX_STARTUP_DEATHS = 3  # workers that die before they are ready: the environmen
 
 class PoolError(BugnavError):
     """The worker processes cannot run (they fail to start or to load the backend)."""
+
+
+BATCH_SECONDS = 0.1  # a worker sends its finished runs at least this often (and at each scene's end)
+
+LOAD, TRUTH, RUN = 1, 2, 3  # what a worker is doing (see _Status)
+
+
+class _Status:
+    """What a worker is doing now - ``(task id, job index, stage, run index)`` - in one 64-bit word
+    of memory shared with the parent, written before each item: a single aligned store, so a worker
+    killed at any instant leaves a whole word. The worker sends its finished runs in batches (one
+    message per scene, or per ``BATCH_SECONDS``), so when it dies the parent cannot tell from the
+    records it got which item killed it; this word says, and the runs finished but not yet sent are
+    redone without being blamed. ``mem``: a ctypes ``c_int64`` array of one (shared)."""
+
+    def __init__(self, mem: Any):
+        self.mem = mem
+
+    @staticmethod
+    def new(ctx: Any, forked: bool) -> Any:
+        if forked:  # anonymous shared memory, inherited by the fork
+            import ctypes
+            import mmap
+
+            return (ctypes.c_int64 * 1).from_buffer(mmap.mmap(-1, 8))
+        return ctx.RawArray("q", 1)  # passed to a spawned / forkserver worker
+
+    def set(self, tid: int, ji: int, stage: int, ri: int) -> None:
+        if self.mem is not None:
+            self.mem[0] = ((tid & 0xFFFFF) << 42) | (min(ji, 0xFFFF) << 26) | (stage << 24) | min(ri, 0xFFFFFF)
+
+    def get(self, tid: int) -> tuple[int, int, int] | None:
+        """``(job index, stage, run index)`` if the word is about task ``tid``, else None."""
+        if self.mem is None:
+            return None
+        v = int(self.mem[0])
+        if v == 0 or (v >> 42) != (tid & 0xFFFFF):
+            return None
+        return (v >> 26) & 0xFFFF, (v >> 24) & 0x3, v & 0xFFFFFF
 
 
 # ------------------------------------------------------------------------------------------- worker
@@ -90,16 +147,56 @@ def _leave_forkserver_alive_pipe() -> None:
         fs._forkserver_alive_fd = None
 
 
-def worker_main(conn: Any, lifeline: Any, parent_pid: int, backend_name: str, keep_paths: bool) -> None:
-    """A worker process: take tasks ``(task_id, [SceneJob])`` from ``conn`` until ``None``."""
+def _clean_after_fork(keep: Sequence[int]) -> None:
+    """In a worker forked from the sweep: hold no descriptor of the sweep's but stdio and ``keep``
+    (each other one now refers to ``/dev/null``), default SIGTERM/SIGHUP, an empty signal mask, and
+    stdout/stderr objects of its own (see the module docstring)."""
+    for s in (signal.SIGTERM, getattr(signal, "SIGHUP", None)):
+        if s is not None:
+            signal.signal(s, signal.SIG_DFL)
+    with contextlib.suppress(AttributeError, OSError, ValueError):
+        signal.pthread_sigmask(signal.SIG_SETMASK, set())
+    keep_set = {0, 1, 2, *keep}
+    try:
+        fds = sorted(int(x) for x in os.listdir("/proc/self/fd"))
+    except OSError:  # pragma: no cover - no /proc: every descriptor up to the soft limit
+        import resource
+
+        fds = list(range(3, min(resource.getrlimit(resource.RLIMIT_NOFILE)[0], 4096)))
+    null = os.open(os.devnull, os.O_RDWR | os.O_CLOEXEC)
+    for fd in fds:
+        if fd in keep_set or fd == null:
+            continue
+        try:
+            os.fstat(fd)
+        except OSError:  # not open (the listing's own descriptor, already closed)
+            continue
+        with contextlib.suppress(OSError):
+            os.dup2(null, fd, inheritable=False)  # the file it was (results, lock, a pipe) is let go
+    for name, fd in (("stdout", 1), ("stderr", 2)):
+        old = getattr(sys, name, None)
+        enc = getattr(old, "encoding", None) or "utf-8"
+        with contextlib.suppress(OSError, ValueError):
+            setattr(sys, name, open(fd, "w", encoding=enc, errors="backslashreplace", closefd=False,
+                                    buffering=1))
+
+
+def worker_main(conn: Any, lifeline: Any, parent_pid: int, backend_name: str, keep_paths: bool,
+                status_mem: Any = None, forked_keep: Sequence[int] | None = None) -> None:
+    """A worker process: take tasks ``(task_id, [SceneJob])`` from ``conn`` until ``None``.
+    ``forked_keep``: started by a plain fork of the sweep (:class:`_ForkedProcess`), which needs these
+    descriptors kept besides the pipes; everything else it inherited is cleaned up first."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     parent = os.getppid()
+    if forked_keep is not None:
+        _clean_after_fork([conn.fileno(), lifeline.fileno(), *forked_keep])
     _set_parent_death_signal()
     if os.getppid() != parent:  # the parent died before the death signal was set
         os._exit(70)
     if parent != parent_pid:  # started by a forkserver: let it die with the sweep
         _leave_forkserver_alive_pipe()
     threading.Thread(target=_watch_lifeline, args=(lifeline,), daemon=True, name="lifeline").start()
+    status = _Status(status_mem)
     from bugnav.bench.backend import load_backend
     from bugnav.bench.jobs import _error_text, decided_runs, iter_runs, job_keys
     from bugnav.bench.sources import SceneLoader
@@ -123,15 +220,25 @@ def worker_main(conn: Any, lifeline: Any, parent_pid: int, backend_name: str, ke
 
     loader = SceneLoader()
     send(("ready", os.getpid()))
+    buf: list[tuple[int, dict[str, Any]]] = []  # finished runs not sent yet: (job index, record)
+    t_buf = 0.0
+
+    def flush(tid: int) -> None:
+        if buf:
+            send(("runs", tid, list(buf)))
+            buf.clear()
+
     while True:
         msg = recv()
         if msg is None:
             return
         tid, jobs = msg
         for ji, job in enumerate(jobs):
+            status.set(tid, ji, LOAD, 0)
             scene, error, keys = job_keys(job, loader)
             runs = job.runs
             if not job.decided:  # the parent says which runs are left to do
+                flush(tid)  # the runs of the jobs before first, so it is never waiting for them
                 send(("keys", tid, ji, keys))
                 answer = recv()
                 if answer is None:
@@ -139,17 +246,104 @@ def worker_main(conn: Any, lifeline: Any, parent_pid: int, backend_name: str, ke
                 runs = decided_runs(job, keys, answer[3])
             if not runs:
                 continue
+            status.set(tid, ji, TRUTH, 0)
 
             def truth(info: dict[str, Any], ji: int = ji, tid: int = tid) -> None:
-                send(("truth", tid, ji, info))
+                flush(tid)
+                send(("truth", tid, ji, info))  # at once: a run that kills the worker has it
+                status.set(tid, ji, RUN, 0)
 
-            for rec in iter_runs(scene, error, runs, backend, keep_paths, on_truth=truth,
-                                 validated=job.source.validated_on_load):
-                send(("run", tid, ji, rec))
+            for ri, rec in enumerate(iter_runs(scene, error, runs, backend, keep_paths, on_truth=truth,
+                                               validated=job.source.validated_on_load)):
+                status.set(tid, ji, RUN, ri + 1)
+                if not buf:
+                    t_buf = time.monotonic()
+                buf.append((ji, rec))
+                if time.monotonic() - t_buf >= BATCH_SECONDS:
+                    flush(tid)
+        flush(tid)
         send(("done", tid))
 
 
 # ------------------------------------------------------------------------------------------- parent
+
+
+class _ForkedProcess:
+    """A worker started by ``os.fork()`` of the sweep (Linux), with the part of the
+    ``multiprocessing.Process`` interface the pool uses. ``sentinel`` reads EOF when the worker has
+    exited (the write end of its pipe is the worker's only); the worker leaves by ``os._exit``."""
+
+    def __init__(self, target: Callable[..., None], args: tuple[Any, ...]):
+        self._target, self._args = target, args
+        self.pid: int | None = None
+        self.sentinel: int | None = None
+        self.exitcode: int | None = None
+
+    def start(self) -> None:
+        r, w = os.pipe()
+        for stream in (sys.stdout, sys.stderr):  # nothing buffered here is written twice
+            with contextlib.suppress(Exception):
+                stream.flush()
+        pid = os.fork()
+        if pid == 0:  # the worker
+            code = 1
+            try:
+                os.close(r)
+                self._target(*self._args, [w])
+                code = 0
+            except SystemExit as exc:
+                code = exc.code if isinstance(exc.code, int) else 1
+            except BaseException:
+                with contextlib.suppress(Exception):
+                    import traceback
+
+                    traceback.print_exc()
+                    sys.stderr.flush()
+            finally:
+                os._exit(code)
+        os.close(w)
+        self.pid, self.sentinel = pid, r
+
+    def _reap(self, flags: int) -> bool:
+        if self.exitcode is not None:
+            return True
+        if self.pid is None:
+            return False
+        try:
+            pid, status = os.waitpid(self.pid, flags)
+        except ChildProcessError:  # reaped elsewhere: its status is lost
+            self.exitcode = -1
+            return True
+        if pid == 0:
+            return False
+        self.exitcode = os.waitstatus_to_exitcode(status)
+        return True
+
+    def join(self, timeout: float | None = None) -> None:
+        if self.sentinel is None or self._reap(os.WNOHANG):
+            return
+        if wait_any([self.sentinel], timeout):
+            self._reap(0)
+
+    def is_alive(self) -> bool:
+        return self.pid is not None and not self._reap(os.WNOHANG)
+
+    def _signal(self, sig: int) -> None:
+        if self.pid is not None and not self._reap(os.WNOHANG):
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(self.pid, sig)
+
+    def terminate(self) -> None:
+        self._signal(signal.SIGTERM)
+
+    def kill(self) -> None:
+        self._signal(signal.SIGKILL)
+
+    def close(self) -> None:
+        if self.sentinel is not None:
+            with contextlib.suppress(OSError):
+                os.close(self.sentinel)
+            self.sentinel = None
 
 
 @dataclass
@@ -164,25 +358,46 @@ class _Task:
 class _Worker:
     proc: Any
     conn: Any
+    status: _Status = field(default_factory=lambda: _Status(None))
     ready: bool = False
     task: _Task | None = None
 
 
 PRELOAD = ["bugnav.bench.pool", "bugnav.bench.runner", "bugnav.bench.backend", "bugnav.sim.run",
-           "bugnav.vehicle", "bugnav.optimal", "bugnav.world.reachability", "bugnav.world.validate",
+           "bugnav.sim.vehicle", "bugnav.optimal", "bugnav.world.reachability", "bugnav.world.validate",
            "bugnav.bench.sources", "bugnav.scenes.generators", "bugnav.scenes.library", "bugnav.io.scene_file",
            "bugnav.io.movingai", "bugnav.bench.preload"]  # the last one loads the point sweep's numba kernels
 
 
-def _context() -> Any:
-    """``forkserver`` where there is one (a fresh process that imports bugnav once, then forks each
-    worker from that clean state: fast starts, no inherited descriptor, no import of the caller's
-    ``__main__``), else ``spawn``."""
-    if "forkserver" in multiprocessing.get_all_start_methods():
-        ctx = multiprocessing.get_context("forkserver")
+#: how the pool starts its workers by default: ``"fork"`` on Linux (see the module docstring),
+#: else ``"forkserver"`` where there is one, else ``"spawn"``
+START_METHOD = ("fork" if sys.platform.startswith("linux") else
+                "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn")
+
+
+def _context(method: str) -> Any:
+    """The multiprocessing context of ``method``: ``fork`` (Linux: a fork of the sweep, which the
+    worker cleans up), ``forkserver`` (a fresh process that imports bugnav once, then forks each
+    worker from that clean state: no inherited descriptor, no import of the caller's ``__main__``)
+    or ``spawn``."""
+    if method not in multiprocessing.get_all_start_methods():
+        raise PoolError(f"worker start method {method!r} is not available here")
+    ctx = multiprocessing.get_context("spawn" if method == "fork" else method)  # fork: for its Pipe only
+    if method == "forkserver":
         ctx.set_forkserver_preload(PRELOAD)  # only used when this process starts its forkserver
-        return ctx
-    return multiprocessing.get_context("spawn")  # pragma: no cover - Windows
+    return ctx
+
+
+def preload_here(what: str = "point") -> None:
+    """Before the first fork: import :data:`PRELOAD` in the sweep itself and, for ``"point"``, warm the
+    point sweep's kernels (:mod:`bugnav.bench.preload`), so that every worker forked from it starts
+    with them instead of loading its own copy (``"imports"``: the modules only, e.g. for a sweep of
+    vehicle planners alone). A module that fails to import is left to the workers."""
+    import importlib
+
+    for name in PRELOAD if what == "point" else PRELOAD[:-1]:
+        with contextlib.suppress(Exception):
+            importlib.import_module(name)
 
 
 def _death_text(code: int | None) -> str:
@@ -210,29 +425,38 @@ class WorkerPool:
     def __init__(self, workers: int, backend_name: str, keep_paths: bool = False, *,
                  max_attempts: int = MAX_ATTEMPTS, tick: float = 0.25,
                  died_record: Callable[[Any, Any, dict[str, Any] | None, str], dict[str, Any]] | None = None,
-                 note: Callable[[str], None] | None = None):
+                 note: Callable[[str], None] | None = None, start_method: str | None = None,
+                 preload: str | None = "point"):
         self.n = max(1, int(workers))
+        self.preload = preload
         self.backend_name = backend_name
         self.keep_paths = keep_paths
         self.max_attempts = max(1, int(max_attempts))
         self.tick = tick
         self.died_record = died_record
         self.note = note
-        self.ctx = _context()
+        self.start_method = start_method or START_METHOD
+        self.ctx = _context(self.start_method)
         self._lifeline_r, self._lifeline_w = self.ctx.Pipe(duplex=False)
         self._workers: list[_Worker] = []
         self._startup_deaths = 0
         self.deaths: list[str] = []  # one line per worker death (for the sweep's notes)
         self.attempts: dict[tuple, int] = {}
         self._on_keys: Callable[[Any, list[str]], list[int]] | None = None
+        self._preloaded = False
 
     # -- processes
 
     def _spawn(self) -> _Worker:
         parent_end, child_end = self.ctx.Pipe(duplex=True)
-        proc = self.ctx.Process(target=worker_main, name="bugnav-bench-worker", daemon=True,
-                                args=(child_end, self._lifeline_r, os.getpid(), self.backend_name,
-                                      self.keep_paths))
+        forked = self.start_method == "fork"
+        mem = _Status.new(self.ctx, forked)
+        args = (child_end, self._lifeline_r, os.getpid(), self.backend_name, self.keep_paths, mem)
+        proc: Any
+        if forked:
+            proc = _ForkedProcess(worker_main, args)
+        else:
+            proc = self.ctx.Process(target=worker_main, name="bugnav-bench-worker", daemon=True, args=args)
         # SIGINT ignored while a worker (or the forkserver, on the first start) is started: the
         # disposition is inherited through exec and fork, so a Ctrl-C that reaches the whole process
         # group while a worker is still starting does not print a traceback from it
@@ -240,16 +464,30 @@ class WorkerPool:
         if threading.current_thread() is threading.main_thread():
             restore = signal.signal(signal.SIGINT, signal.SIG_IGN)
         try:
-            proc.start()
+            froze = forked and gc.get_freeze_count() == 0
+            if froze:
+                gc.freeze()  # the sweep's objects are left out of the worker's collections
+            try:
+                with warnings.catch_warnings():
+                    # Python 3.12+ warns of a fork while other threads run (the CLI's progress
+                    # thread): the worker does not touch what they hold (see the module docstring)
+                    warnings.filterwarnings("ignore", category=DeprecationWarning, message=".*fork")
+                    proc.start()
+            finally:
+                if froze:
+                    gc.unfreeze()
         finally:
             if restore is not None:
                 signal.signal(signal.SIGINT, restore)
         child_end.close()
-        w = _Worker(proc, parent_end)
+        w = _Worker(proc, parent_end, _Status(mem))
         self._workers.append(w)
         return w
 
     def start(self) -> None:
+        if self.start_method == "fork" and self.preload and not self._preloaded:
+            self._preloaded = True
+            preload_here(self.preload)
         while len(self._workers) < self.n:
             self._spawn()
 
@@ -328,6 +566,8 @@ class WorkerPool:
                 code = w.proc.exitcode
                 with contextlib.suppress(OSError):
                     w.conn.close()
+                with contextlib.suppress(Exception):  # its sentinel's descriptor
+                    w.proc.close()
                 self._workers.remove(w)
                 if not w.ready:
                     self._startup_deaths += 1
@@ -337,7 +577,7 @@ class WorkerPool:
                             "runs a sweep with jobs > 1 must keep its top level under `if __name__ == "
                             "'__main__':` (each worker starts fresh and imports it)")
                 if w.task is not None:
-                    rest = self._after_death(w.task, code, on_record)
+                    rest = self._after_death(w.task, code, on_record, w.status.get(w.task.id))
                     if rest:
                         queue.appendleft(_Task(next_id, rest))
                         next_id += 1
@@ -380,17 +620,23 @@ class WorkerPool:
                 if t is not None:
                     t.truth[ji] = info
                     on_truth(t.jobs[ji], info)
-            elif kind == "run":
-                _, _tid, ji, rec = msg
+            elif kind == "runs":
                 t = w.task
-                if t is not None:
-                    t.got[ji] = t.got.get(ji, 0) + 1
-                on_record(rec)
+                for ji, rec in msg[2]:
+                    if t is not None:
+                        t.got[ji] = t.got.get(ji, 0) + 1
+                    on_record(rec)
             elif kind == "done":
                 w.task = None
 
-    def _after_death(self, t: _Task, code: int | None, on_record: Callable) -> list[Any]:
-        """The task ``t`` lost its worker: retry or fail the item it was on; return what remains."""
+    def _after_death(self, t: _Task, code: int | None, on_record: Callable,
+                     status: tuple[int, int, int] | None = None) -> list[Any]:
+        """The task ``t`` lost its worker: retry or fail the item it was on; return what remains.
+
+        ``status``: what the worker said it was doing (:class:`_Status`): ``(job index, stage, run
+        index)``. The item is that one; the runs before it that were finished but not yet sent are
+        redone without blame. Without a status (it died before its first item of the task), the item
+        is the first run not received."""
         why = _death_text(code)
         for ji, job in enumerate(t.jobs):
             done = t.got.get(ji, 0)
@@ -398,10 +644,27 @@ class WorkerPool:
                 break
         else:
             return []
-        rest_runs = job.runs[done:]
-        truth_done = ji in t.truth
-        culprit = rest_runs[0]
+        # what is left: every run not received, from the first such job on
+        remaining = [j.with_runs(list(j.runs[t.got.get(k, 0):])) for k, j in enumerate(t.jobs) if k >= ji]
+        remaining = [j for j in remaining if j.runs]
+        cji, cdone = ji, done
         loading = not job.decided  # it died loading the scene (before the parent's answer)
+        truth_done = ji in t.truth
+        if status is not None:
+            sji, stage_code, sri = status
+            if (sji, sri if stage_code == RUN else -1) >= (ji, done) and sji < len(t.jobs):
+                cji = sji
+                cjob = t.jobs[sji]
+                cdone = t.got.get(sji, 0)
+                loading = stage_code == LOAD
+                truth_done = stage_code == RUN or (stage_code == TRUTH and sji in t.truth)
+                if stage_code == RUN and sri < len(cjob.runs):
+                    cdone = max(cdone, sri)
+                elif stage_code == RUN:  # past its last run: the next item had not begun
+                    cji, cdone, loading, truth_done = ji, done, not job.decided, ji in t.truth
+        job = t.jobs[cji]
+        rest_runs = job.runs[cdone:]
+        culprit = rest_runs[0]
         stage = "run" if truth_done else ("load" if loading else "truth")
         item = (stage, culprit.key, culprit.suite, culprit.scene)
         n = self.attempts[item] = self.attempts.get(item, 0) + 1
@@ -413,9 +676,6 @@ class WorkerPool:
         self.deaths.append(text)
         if self.note is not None:
             self.note(text)
-        remaining = [job.with_runs(list(rest_runs))] + [
-            j.with_runs(list(j.runs[t.got.get(k, 0):])) for k, j in enumerate(t.jobs) if k > ji]
-        remaining = [j for j in remaining if j.runs]
         if n < self.max_attempts:
             return remaining
         # give up on the culprit: a failed record with the reason; the rest is redone
@@ -425,8 +685,11 @@ class WorkerPool:
         failed_runs = [culprit] if truth_done else list(rest_runs)
         for r in failed_runs:
             if self.died_record is not None:
-                on_record(self.died_record(r, job.source, t.truth.get(ji), reason))
-        first = remaining[0]
-        left = [x for x in first.runs if x not in failed_runs]
-        remaining = ([first.with_runs(left)] if left else []) + remaining[1:]
-        return remaining
+                on_record(self.died_record(r, job.source, t.truth.get(cji), reason))
+        out = []
+        for j in remaining:
+            if j.source is job.source:
+                j = j.with_runs([x for x in j.runs if x not in failed_runs])
+            if j.runs:
+                out.append(j)
+        return out

@@ -557,7 +557,13 @@ def run_sweep(
             elif runner.kind == "pool":
                 from bugnav.bench.pool import WorkerPool
 
-                pool = WorkerPool(runner.workers, backend, keep_paths, died_record=died_record, note=note)
+                # the real backend's modules (and, with point runs, its kernels) are loaded here once,
+                # before the workers are forked from this process (see bugnav.bench.pool)
+                preload = None
+                if backend == DEFAULT_BACKEND:
+                    preload = "point" if any(r.robot == POINT for j in plan for r in j.runs) else "imports"
+                pool = WorkerPool(runner.workers, backend, keep_paths, died_record=died_record, note=note,
+                                  preload=preload)
                 pool.run(chunks, on_truth=lambda job, _info: sink.truth(job), on_record=sink.add,
                          on_idle=sink.maybe_flush, on_keys=decide)
             else:
