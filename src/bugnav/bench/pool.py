@@ -42,6 +42,7 @@ from __future__ import annotations
 
 import contextlib
 import gc
+import math
 import multiprocessing
 import os
 import signal
@@ -221,7 +222,7 @@ def worker_main(conn: Any, lifeline: Any, parent_pid: int, backend_name: str, ke
     loader = SceneLoader()
     send(("ready", os.getpid()))
     buf: list[tuple[int, dict[str, Any]]] = []  # finished runs not sent yet: (job index, record)
-    t_buf = 0.0
+    t_buf = -math.inf  # the worker's first run is sent at once (the sweep's first result)
 
     def flush(tid: int) -> None:
         if buf:
@@ -256,11 +257,12 @@ def worker_main(conn: Any, lifeline: Any, parent_pid: int, backend_name: str, ke
             for ri, rec in enumerate(iter_runs(scene, error, runs, backend, keep_paths, on_truth=truth,
                                                validated=job.source.validated_on_load)):
                 status.set(tid, ji, RUN, ri + 1)
-                if not buf:
+                if not buf and t_buf != -math.inf:
                     t_buf = time.monotonic()
                 buf.append((ji, rec))
                 if time.monotonic() - t_buf >= BATCH_SECONDS:
                     flush(tid)
+                    t_buf = 0.0
         flush(tid)
         send(("done", tid))
 
