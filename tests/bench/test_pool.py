@@ -113,3 +113,19 @@ def test_a_forked_worker_holds_neither_the_results_file_nor_its_lock(tmp_path):
         assert not [t for t in others if not t.startswith(str(Path(sys.prefix)))], others
         assert term_default and int_ignored
     assert os.getpid() not in pids and len(pids) >= 1
+
+
+def test_every_preloaded_module_exists_and_the_point_warm_up_is_only_for_point_sweeps():
+    """preload_here skips a module that fails to import (a worker then loads what it needs), so a
+    misspelt name would go unnoticed: each one must import. "imports" leaves the kernels' warm-up
+    (bugnav.bench.preload) out; "point" runs it - in a fresh process, where neither has been done."""
+    import importlib
+    import subprocess
+
+    for name in P.PRELOAD:
+        importlib.import_module(name)
+    code = ("import sys; from bugnav.bench.pool import preload_here; preload_here('imports'); "
+            "a = 'bugnav.bench.preload' in sys.modules; v = 'bugnav.sim.vehicle' in sys.modules; "
+            "preload_here('point'); print(a, v, 'bugnav.bench.preload' in sys.modules)")
+    got = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, check=True)
+    assert got.stdout.split() == ["False", "True", "True"], got.stderr

@@ -1,4 +1,4 @@
-"""bugnav.bench.preload: the forkserver's warm-up of the point sweep's numba kernels."""
+"""bugnav.bench.preload: the warm-up of the point sweep's numba kernels before the workers start."""
 
 from __future__ import annotations
 

@@ -1,13 +1,15 @@
-"""What the sweep's forkserver loads before it forks its first worker: the numba kernels of a point
-sweep, so that every worker starts with them in memory.
+"""What a sweep loads before its first worker starts: the numba kernels of a point sweep, so that
+every worker starts with them in memory.
 
-The local worker pool (:mod:`bugnav.bench.pool`) starts its workers from a forkserver that imports
-:data:`bugnav.bench.pool.PRELOAD` once; this module is the last of that list, and importing it runs
-:func:`warm` - one small generated scene prepared, its ground truth and shortest path, and every point
-planner on it - so that numba loads its kernels from the on-disk cache (or compiles them, once per
-install, with the notice of :mod:`bugnav.geometry.jit`) in the forkserver, once, instead of in each
-worker (about half a second of CPU per worker on a quiet core). A failure here is never fatal: a
-worker then loads what it needs itself. Nothing else imports this module.
+The local worker pool (:mod:`bugnav.bench.pool`) imports :data:`bugnav.bench.pool.PRELOAD` once
+before its first worker: on Linux in the sweep itself, which then forks each worker from that state
+(:func:`bugnav.bench.pool.preload_here`), elsewhere in the forkserver it forks them from. This module
+is the last of that list, and importing it runs :func:`warm` - one small generated scene prepared,
+its ground truth and shortest path, and every point planner on it - so that numba initialises itself
+and loads its kernels from the on-disk cache (or compiles them, once per install, with the notice of
+:mod:`bugnav.geometry.jit`) once, instead of in each worker (about 0.65 s of CPU per worker on a
+quiet core, half of it numba's own first-dispatch start-up). A failure here is never fatal: a worker
+then loads what it needs itself. Nothing else imports this module.
 """
 
 from __future__ import annotations
@@ -35,5 +37,5 @@ def warm() -> float:
     return time.perf_counter() - t0
 
 
-#: what :func:`warm` took when the module was imported (by the forkserver)
+#: what :func:`warm` took when the module was imported (by the sweep or its forkserver)
 WARM_SECONDS = warm()
