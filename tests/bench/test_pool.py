@@ -129,3 +129,48 @@ def test_every_preloaded_module_exists_and_the_point_warm_up_is_only_for_point_s
             "preload_here('point'); print(a, v, 'bugnav.bench.preload' in sys.modules)")
     got = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300, check=True)
     assert got.stdout.split() == ["False", "True", "True"], got.stderr
+
+
+def _planned(scene: str, i: int, planner: str) -> PlannedRun:
+    return PlannedRun(key=f"{scene}-{planner}", suite="s", scene=scene, group="hand", scene_index=i,
+                      planner=planner, label=planner, robot="point", complete=False, params={})
+
+
+def test_a_death_is_put_on_the_item_the_status_word_names_and_unsent_runs_are_redone():
+    """Hand-built: a task of two decided scenes (two runs each); the sweep got sc0's truth and its
+    first run. The word says what the worker was on; everything not received is redone, and only the
+    named item is counted against (and, at the last attempt, recorded failed)."""
+    jobs = [SceneJob(Scene((0, 0), (10 + i, 0), [], name=f"sc{i}"), [_planned(f"sc{i}", i, p) for p in ("a", "b")])
+            for i in range(2)]
+    pool = WorkerPool(1, FAKE_NAME, died_record=died_record, max_attempts=2)
+    try:
+        def task():
+            t = P._Task(5, list(jobs))
+            t.truth[0] = {"reachable": True, "optimal_length": 10.0}
+            t.got[0] = 1
+            return t
+
+        def todo(rest):
+            return [(j.source.name, [r.planner for r in j.runs]) for j in rest]
+
+        failed: list[dict] = []
+        # loading sc1: sc0's second run was finished but not sent - redone, not blamed
+        rest = pool._after_death(task(), -9, failed.append, (1, P.LOAD, 0))
+        assert todo(rest) == [("sc0", ["b"]), ("sc1", ["a", "b"])] and not failed
+        assert pool.deaths[-1].endswith("during the loading of s/sc1 (attempt 1: retried)")
+        rest = pool._after_death(task(), -9, failed.append, (1, P.LOAD, 0))  # again: both of sc1's runs fail
+        assert todo(rest) == [("sc0", ["b"])]
+        assert [r["scene"] for r in failed] == ["sc1", "sc1"]
+        assert failed[0]["reason"] == ("error: the worker process died while loading the scene "
+                                       "(killed by SIGKILL; 2 attempts)")
+        failed.clear()
+        # on run b of sc0, twice: only that run fails, with sc0's truth
+        for _ in range(2):
+            rest = pool._after_death(task(), -9, failed.append, (0, P.RUN, 1))
+        assert todo(rest) == [("sc1", ["a", "b"])] and [r["planner"] for r in failed] == ["b"]
+        assert failed[0]["reachable"] is True and failed[0]["optimal_length"] == 10.0
+        # no word about this task (it died before its first item): the first run not received
+        rest = pool._after_death(task(), -9, failed.append, None)
+        assert pool.deaths[-1].endswith("during the run b on s/sc0 (attempt 3: recorded as failed)")
+    finally:
+        pool.shutdown()

@@ -422,14 +422,23 @@ class WorkerPool:
     ``on_record(record)`` once per run (a synthesized ``failed`` record when the run killed its worker
     ``max_attempts`` times), in the calling thread; ``on_idle()`` is called about every ``tick``
     seconds while waiting. It returns when every task is done.
+
+    ``start_method``: ``fork``, ``forkserver`` or ``spawn`` (default :data:`START_METHOD`).
+    ``preload``: what a forking pool loads in this process before its first fork (see
+    :func:`preload_here`): ``"point"``, ``"imports"``, None, or ``"auto"`` - ``"point"`` for the real
+    backend, nothing for another.
     """
 
     def __init__(self, workers: int, backend_name: str, keep_paths: bool = False, *,
                  max_attempts: int = MAX_ATTEMPTS, tick: float = 0.25,
                  died_record: Callable[[Any, Any, dict[str, Any] | None, str], dict[str, Any]] | None = None,
                  note: Callable[[str], None] | None = None, start_method: str | None = None,
-                 preload: str | None = "point"):
+                 preload: str | None = "auto"):
         self.n = max(1, int(workers))
+        if preload == "auto":  # the real backend's point kernels; nothing for another backend
+            from bugnav.bench.backend import DEFAULT_BACKEND
+
+            preload = "point" if backend_name == DEFAULT_BACKEND else None
         self.preload = preload
         self.backend_name = backend_name
         self.keep_paths = keep_paths
@@ -654,7 +663,7 @@ class WorkerPool:
         truth_done = ji in t.truth
         if status is not None:
             sji, stage_code, sri = status
-            if (sji, sri if stage_code == RUN else -1) >= (ji, done) and sji < len(t.jobs):
+            if sji < len(t.jobs) and (sji > ji or (sji == ji and (stage_code != RUN or sri >= done))):
                 cji = sji
                 cjob = t.jobs[sji]
                 cdone = t.got.get(sji, 0)
