@@ -1,5 +1,5 @@
-"""The local worker processes of a sweep: they die with the sweep, and a worker's death is noticed
-run by run.
+"""The local worker processes of a sweep: they die with the sweep, and a worker's death is put on
+the one item it was doing.
 
 ``concurrent.futures.ProcessPoolExecutor`` forks its workers (so they inherit every open descriptor,
 the results file's lock included), keeps them alive when its parent is killed with SIGKILL, and
@@ -31,10 +31,13 @@ breaks the whole pool without saying which task killed a worker. This pool inste
 * loads each scene itself (a task holds scene *sources*; one :class:`~bugnav.bench.sources.SceneLoader`
   per worker, so each map is read once per worker), sends the runs' keys and waits for the parent's
   answer - which runs are left to do (``on_keys``) - before it computes anything on that scene;
-* streams one message per finished ground truth and per finished run, so the parent writes results
-  as they come, shows progress run by run, and knows, when a worker dies, exactly which item it was
-  doing: that item (loading a scene, a run, or a scene's ground truth) is retried on a fresh worker,
-  and after ``max_attempts`` deaths it is recorded ``failed`` with the reason; the rest of the task is
+* sends each ground truth as soon as it is done and the finished runs in batches (one message per
+  scene, at least every :data:`BATCH_SECONDS`, a worker's first run at once), so the parent writes
+  results as they come and shows progress without waking up for every run; before each item (loading
+  a scene, its ground truth, a run) the worker writes what it is doing into a word of memory shared
+  with the parent (:class:`_Status`), so when a worker dies the parent knows exactly which item it was
+  on: that item is retried on a fresh worker, and after ``max_attempts`` deaths it is recorded
+  ``failed`` with the reason; the rest of the task - the runs finished but not yet sent included - is
   redone.
 """
 
