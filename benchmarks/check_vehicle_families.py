@@ -2,10 +2,18 @@
 test suite): ``bugnav.scenes.vehicle_families`` - random convex fields, one U, one L, one comb, a
 wall with a gap of random width - in 10 x 10 m rooms, every scene one the 0.5 m disk can cross.
 
-Scene ``i`` of a family is ``family(kind, SEED, N)[i]``; each run uses LIDAR seed ``i``. Prints, per
-family and planner, the runs, how many reached T, and the failures by reason (the first word of the
-run's reason: ``stalled``, ``loop``, ``timeout``, ``collided``, ``sleep`` for M-Bug's "no visible
-way out"), then the first failing scenes of each (family, planner) to reproduce.
+Scene ``i`` of a family is ``family(kind, SEED, N)[i]``; each run uses LIDAR seed ``i``.
+
+The rate counts only the scenes with a way for the disk *with the safety margin*: S and T in one part
+of the free space shrunk by r + ``GAP_MARGIN`` = 0.30 m (``disk_reaches(scene, 0.30)``), i.e. a way
+whose every passage is at least 2 (r + GAP_MARGIN) = 0.60 m wide - the gaps the vehicle planners are
+meant to take (``bugnav.planners.vehicle.gaps``). Every scene of a family is one the bare disk (r =
+0.25 m) crosses; those whose only ways are narrower than 0.60 m (the ``gap`` family has a few) are
+run too but left out of the rate, and listed as ``no 0.60 m way`` with how many of them were reached.
+Prints, per family and planner: the scenes, those left out, the runs counted, how many reached T,
+the rate, the rate over every scene, and the failures counted by reason (the first word of the run's
+reason: ``stalled``, ``loop``, ``timeout``, ``collided``, ``sleep`` for M-Bug's "no visible way
+out"), then the first failing counted scenes of each (family, planner) to reproduce.
 
     .venv/bin/python benchmarks/check_vehicle_families.py [--count N] [--planners mbug,vfh,...]
         [--families convex,u,...] [--seed S] [--workers W] [--copy mirror|rot90|rot180]
@@ -65,11 +73,20 @@ def copy_scene(sc, copy: str):
 def _check(job: list[tuple[str, int, int, tuple[str, ...], str]]) -> tuple[Counter, list[str]]:
     c: Counter = Counter()
     notes: list[str] = []
+    from bugnav.planners.vehicle.gaps import GAP_MARGIN
+    from bugnav.scenes.vehicle_families import RADIUS, disk_reaches
+
     for kind, seed, i, planners, copy in job:
         sc = copy_scene(_scene(kind, seed, i), copy)
+        counted = disk_reaches(sc, RADIUS + GAP_MARGIN)  # a way whose passages are all >= 0.60 m
         for p in planners:
             r = bugnav.run(sc, p, seed=i)
             w = reason_word(r)
+            c[(kind, p, "scenes")] += 1
+            if not counted:
+                c[(kind, p, "narrow")] += 1
+                c[(kind, p, "narrow reached")] += w == "reached"
+                continue
             c[(kind, p, "runs")] += 1
             c[(kind, p, w)] += 1
             if w != "reached":
@@ -100,15 +117,19 @@ def main(argv: list[str] | None = None) -> None:
     jobs = [(k, a.seed, i, planners, a.copy) for k in kinds for i in range(a.count)]
     parts = max(1, 4 * a.workers)
     total, notes, wall = parallel_counts(_check, jobs, parts, a.workers)
-    words = sorted({key[2] for key in total} - {"runs", "reached"})
+    words = sorted({key[2] for key in total} - {"scenes", "narrow", "narrow reached", "runs", "reached"})
     rows = []
     for k in kinds:
         for p in planners:
+            m = total[(k, p, "scenes")]
             n = total[(k, p, "runs")]
             ok = total[(k, p, "reached")]
-            rows.append([k, p, n, ok, f"{100.0 * ok / n:.1f} %" if n else "-"]
+            nw, nok = total[(k, p, "narrow")], total[(k, p, "narrow reached")]
+            rows.append([k, p, m, f"{nw} ({nok} reached)", n, ok, f"{100.0 * ok / n:.1f} %" if n else "-",
+                         f"{100.0 * (ok + nok) / m:.1f} %" if m else "-"]
                         + [total[(k, p, w)] for w in words])
-    print(table(["family", "planner", "runs", "reached", "rate"] + words, rows))
+    print(table(["family", "planner", "scenes", "no 0.60 m way", "runs", "reached", "rate", "all scenes"]
+                + words, rows))
     print(f"\n{len(jobs)} scenes x {len(planners)} planners in {wall:.0f} s on {a.workers} processes")
     shown: Counter = Counter()
     for line in sorted(notes):

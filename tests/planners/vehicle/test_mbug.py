@@ -323,7 +323,7 @@ def test_a_gap_found_closed_is_no_way_out_for_later_walks():
 
     p = _mbug()
     obs, sc, b0 = _wall_scan()
-    e, yb, yd, _ = p._walk(sc, b0, 1)
+    e, yb, yd = p._walk(sc, b0, 1)[:3]
     assert abs(sc.px[e] - 2.0) < 0.01 and abs(sc.py[e] - 0.1) < 0.05
     assert 0.69 < yd < 0.75 and sc.py[yb] > 0.79  # the return beyond it: the gap's upper side
     p.closed = np.array([[2.0, 0.45, 2.0, 0.1]])

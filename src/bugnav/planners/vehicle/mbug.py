@@ -84,14 +84,17 @@ def walk_obstacle(px, py, hit, ranges, labels, run_start, run_end, full, b0, s, 
     on than its corner and the gap looks wider than it is.
 
     Returns (endpoint beam or -1 when the side is closed, the beam of the nearest return of another
-    run beyond the endpoint within half a turn (-1: none), its distance to the endpoint).
+    run beyond the endpoint within half a turn (-1: none), its distance to the endpoint, the first
+    return after which the walk went on past beams beyond the range (rule c; -1: none) - where a
+    side that closes may still open, out of the sensor's sight).
     """
     n = px.shape[0]
     if b0 < 0 or not hit[b0] or full:
-        return -1, -1, math.inf
+        return -1, -1, math.inf, -1
     nruns = run_start.shape[0]
     cur = labels[b0]
     visited[cur] = True
+    edge = -1  # the first return after which the walk went on past beams beyond the range (rule c)
     for _ in range(nruns + 1):
         X = run_end[cur] if s > 0 else run_start[cur]
         Y = -1
@@ -125,7 +128,7 @@ def walk_obstacle(px, py, hit, ranges, labels, run_start, run_end, full, b0, s, 
         if q >= 0:
             nxt = labels[q]
             if visited[nxt]:
-                return -1, -1, math.inf
+                return -1, -1, math.inf, edge
             visited[nxt] = True
             cur = nxt
             continue
@@ -135,7 +138,9 @@ def walk_obstacle(px, py, hit, ranges, labels, run_start, run_end, full, b0, s, 
             P = X - s
             if cyclic:
                 P %= n
-            if 0 <= P < n and hit[P] and labels[P] == cur:
+            # (the return before X on a run the walk took: along a face seen at a grazing angle every
+            # return may be a run of its own)
+            if 0 <= P < n and hit[P] and visited[labels[P]]:
                 ux = px[X] - px[P]
                 uy = py[X] - py[P]
                 lu = math.hypot(ux, uy)
@@ -149,9 +154,11 @@ def walk_obstacle(px, py, hit, ranges, labels, run_start, run_end, full, b0, s, 
         if Y >= 0 and ((not empty_between and ranges[Y] < ranges[X]) or grazing
                        or (empty_between and _at_edge(ranges, hit, labels, X, -s, n, cyclic, far)
                            and _at_edge(ranges, hit, labels, Y, s, n, cyclic, far))):
+            if empty_between and edge < 0:
+                edge = X
             nxt = labels[Y]
             if visited[nxt]:
-                return -1, -1, math.inf
+                return -1, -1, math.inf, edge
             visited[nxt] = True
             cur = nxt
             continue
@@ -165,7 +172,7 @@ def walk_obstacle(px, py, hit, ranges, labels, run_start, run_end, full, b0, s, 
             if shut:
                 nxt = labels[near]
                 if visited[nxt]:
-                    return -1, -1, math.inf
+                    return -1, -1, math.inf, edge
                 visited[nxt] = True
                 cur = nxt
                 continue
@@ -198,12 +205,12 @@ def walk_obstacle(px, py, hit, ranges, labels, run_start, run_end, full, b0, s, 
             if not through:
                 nxt = labels[near]
                 if visited[nxt]:
-                    return -1, -1, math.inf
+                    return -1, -1, math.inf, edge
                 visited[nxt] = True
                 cur = nxt
                 continue
-        return X, near, dnear
-    return -1, -1, math.inf
+        return X, near, dnear, edge
+    return -1, -1, math.inf, edge
 
 
 def pass_heading(x: Point, q: Point, offset: float, side: int, k: float = 3.0, phi_max: float = math.pi / 3
@@ -280,10 +287,11 @@ class MBug(VehiclePlanner):
     def _walk(self, sc: Scan, beam: int, s: int):
         labels, rs, re, full = sc.runs(self.g)
         vis = np.zeros(len(rs), dtype=np.bool_)
-        e, yb, yd = walk_obstacle(sc.px, sc.py, sc.hit, sc.ranges, labels, rs, re, full, beam, s, self.g,
-                                  sc.cyclic, vis, self.far, sc.x, sc.y, 2.0 * self.offset, self.depth,
-                                  self.closed[:, 0], self.closed[:, 1], self.closed[:, 2], self.closed[:, 3])
-        return int(e), int(yb), float(yd), vis
+        e, yb, yd, edge = walk_obstacle(sc.px, sc.py, sc.hit, sc.ranges, labels, rs, re, full, beam, s, self.g,
+                                        sc.cyclic, vis, self.far, sc.x, sc.y, 2.0 * self.offset, self.depth,
+                                        self.closed[:, 0], self.closed[:, 1], self.closed[:, 2],
+                                        self.closed[:, 3])
+        return int(e), int(yb), float(yd), vis, int(edge)
 
     def _same_obstacle(self, sc: Scan, b: int, s: int, label: int) -> bool:
         """Is the return of beam ``b`` on the obstacle whose side-s endpoint is in run ``label``: does
@@ -339,12 +347,24 @@ class MBug(VehiclePlanner):
         self.g = self.gap + GAP_NOISE
         to_goal = obs.goal_bearing()
         best = None
+        beyond = None
         for s in (1, -1):
-            e = self._walk(sc, beam, s)[0]
+            e, _, _, _, edge = self._walk(sc, beam, s)
+            if e < 0 and edge >= 0:
+                # this side closed only past beams beyond the range: its way out may lie out of sight
+                # there; the return before them is where the boundary leaves the range
+                e, far_side = edge, True
+            else:
+                far_side = False
             if e >= 0:
                 a = abs(wrap_angle(math.atan2(sc.py[e] - x[1], sc.px[e] - x[0]) - to_goal))
-                if best is None or a < best[0]:
+                if far_side:
+                    if beyond is None or a < beyond[0]:
+                        beyond = (a, s, e)
+                elif best is None or a < best[0]:
                     best = (a, s, e)
+        if best is None:
+            best = beyond  # both sides look closed: the one that may open beyond the range
         if best is None:
             if sc.runs(self.g)[3]:  # one run closes the whole scan: no way out anywhere
                 return self._sleep(events)
@@ -427,13 +447,13 @@ class MBug(VehiclePlanner):
         if self.pass_since is None or dist(x, self.pass_since[0]) > 0.05:
             self.pass_since = (x, obs.t)
         stuck = obs.t - self.pass_since[1] > self.gap_time
-        e, yb, yd, _ = (-1, -1, math.inf, None) if stuck else self._walk(sc, beam, s)
+        e, yb, yd, _, _ = (-1, -1, math.inf, None, -1) if stuck else self._walk(sc, beam, s)
         if e < 0:  # the chosen side has closed: the conditions changed, take the other side
             if stuck and self.edge is None and self.track is not None:
                 self.edge = (self.track, self.track)
             self._remember_closed()
             self.pass_since = None
-            e, yb, yd, _ = self._walk(sc, beam, -s)
+            e, yb, yd, _, _ = self._walk(sc, beam, -s)
             if e < 0:
                 if sc.runs(self.g)[3]:  # one run closes the whole scan: no way out anywhere
                     return self._sleep(events)
