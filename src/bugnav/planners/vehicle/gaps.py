@@ -23,7 +23,7 @@ import numpy as np
 
 from bugnav.sensing.endpoints import label_runs
 
-__all__ = ["GAP_MARGIN", "GAP_NOISE", "closed_gap", "gaps_seen", "GapWatch", "fit_gap"]
+__all__ = ["GAP_MARGIN", "GAP_NOISE", "closed_gap", "gaps_seen", "GapWatch", "fit_gap", "passage_width"]
 
 #: free space kept on each side of the disk in a gap, m (= the guard's ``guard_gap``)
 GAP_MARGIN = 0.05
@@ -184,3 +184,26 @@ def fit_gap(px, py, hit, ranges, cyclic: bool, x: float, y: float, radius: float
     w = GapWatch(radius, follow_width, near, same=0.0)
     w.update(px, py, hit, ranges, cyclic, x, y)
     return w.fit()
+
+
+
+def passage_width(px, py, hit, m, n, before: float, beyond: float, side: float = 1.0, k: int = 3) -> float:
+    """The width of the passage through the point ``m`` along the unit direction ``n`` (a gap's
+    middle and its normal), as one scan shows it: the returns whose coordinate along n (from m) is in
+    [-before, beyond] and whose lateral offset (along n turned by +90 degrees) is within ``side`` of m
+    are split into the two sides of the line m + s n (lateral >= 0 and < 0); the width is the k-th
+    smallest distance between a return of one side and a return of the other (inf when a side shows
+    none). The k-th rather than the smallest: the smallest of many noisy distances is biased low by the
+    noise; the distance does not depend on how well m and n are known (only the split does)."""
+    hit = np.asarray(hit, dtype=bool)
+    x = np.asarray(px)[hit] - m[0]
+    y = np.asarray(py)[hit] - m[1]
+    along = x * n[0] + y * n[1]
+    lat = -x * n[1] + y * n[0]
+    keep = (along >= -before) & (along <= beyond) & (np.abs(lat) <= side)
+    x, y, lat = x[keep], y[keep], lat[keep]
+    a, b = lat >= 0.0, lat < 0.0
+    if not a.any() or not b.any():
+        return math.inf
+    d = np.sort(np.hypot(x[a][:, None] - x[b][None, :], y[a][:, None] - y[b][None, :]), axis=None)
+    return float(d[min(k, d.size) - 1])

@@ -34,26 +34,28 @@ import numba as nb
 import numpy as np
 
 from bugnav.planners.spec import VEHICLE, PlannerSpec
-from bugnav.planners.vehicle.gaps import GAP_MARGIN, GAP_NOISE, closed_gap
+from bugnav.planners.vehicle.gaps import GAP_MARGIN, GAP_NOISE, closed_gap, passage_width
 from bugnav.planners.vehicle.planner import SENSORS, Decision, Scan, VehiclePlanner, bearing, dist, positive
 from bugnav.robots.vehicle.kinematics import wrap_angle
 from bugnav.sensing.endpoints import enlarged_extreme
 from bugnav.sensing.observation import SensorData
+from bugnav.sensing.scan import arc_clearance
 from bugnav.types import FAILED, Point
 
 __all__ = ["MBug", "SPEC", "walk_obstacle", "pass_heading"]
 
 
 @nb.njit(cache=True)
-def _at_edge(ranges, hit, labels, X, back, n, cyclic, max_range):
+def _at_edge(ranges, hit, labels, X, back, n, cyclic, max_range, visited):
     """Does the boundary seen at beam X leave the sensor's range just beyond it? Its range, carried
-    on by one beam at its rate of change from the beam before it (``back``: the side of the run), is
-    within 5 cm (the noise) of ``max_range``."""
+    on by one beam at its rate of change from the beam before it (``back``: the side of the run; a
+    return of X's run, or of a run the walk took - ``visited``, None for none: seen at a grazing
+    angle every return may be a run of its own), is within 5 cm (the noise) of ``max_range``."""
     P = X + back
     if cyclic:
         P %= n
     slope = 0.0
-    if 0 <= P < n and hit[P] and labels[P] == labels[X]:
+    if 0 <= P < n and hit[P] and (labels[P] == labels[X] or (visited is not None and visited[labels[P]])):
         slope = abs(ranges[X] - ranges[P])
     return ranges[X] + slope + 0.05 >= max_range
 
@@ -152,8 +154,8 @@ def walk_obstacle(px, py, hit, ranges, labels, run_start, run_end, full, b0, s, 
                     lat = abs(wx * uy - wy * ux) / lu
                     grazing = along > 0.0 and lw <= 2.5 * lu + 0.1 and lat <= 0.03 + 0.05 * lw
         if Y >= 0 and ((not empty_between and ranges[Y] < ranges[X]) or grazing
-                       or (empty_between and _at_edge(ranges, hit, labels, X, -s, n, cyclic, far)
-                           and _at_edge(ranges, hit, labels, Y, s, n, cyclic, far))):
+                       or (empty_between and _at_edge(ranges, hit, labels, X, -s, n, cyclic, far, visited)
+                           and _at_edge(ranges, hit, labels, Y, s, n, cyclic, far, None))):
             if empty_between and edge < 0:
                 edge = X
             nxt = labels[Y]
@@ -257,6 +259,11 @@ class MBug(VehiclePlanner):
         self.gap_margin = positive("gap_margin", gap_margin)
         self.repeat_dist = 0.3  # a hit point this close to an earlier one, same side: a repeat, m
         self.repeat_lap = 2.0  # ... once the robot has driven this far since, m
+        self.gap_guard = 0.03  # the guard's clearance in a gap found wide enough (3 noise deviations), m
+        self.gap_floor = 0.01  # ... and the least it lets the disk keep there (one deviation), m
+        self.width_scans = 8  # a gap's width is the median of its width in this many scans, ...
+        self.width_before = 0.15  # ... over the passage from this far in front of its middle to B, m
+        self.width_tol = 0.005  # ... and must be at least the gap rule's plus this (its error), m
 
     def _begin(self) -> None:
         self.offset = self.r + self.margin  # L/2 + margin
@@ -276,12 +283,33 @@ class MBug(VehiclePlanner):
         self.closed = np.zeros((0, 4))
         self.edge: tuple[Point, Point] | None = None  # this side's endpoint and the return beyond it
         self.gate_since: tuple[Point, float] | None = None  # (where, when) the robot last moved in a gap
+        self.widths: list[float] = []  # the gap's width in each scan since its gate opened
+        self.gate_open = False  # the width estimate found the gap wide enough
         self.pass_since: tuple[Point, float] | None = None  # ... and while passing
         self.g = self.gap  # the gap of this step's walks: ``gap + 0.02`` to decide, ``gap`` to keep to it
         self.odometer = 0.0  # distance driven so far (from the odometry poses), m
         self.last: Point | None = None
         # the decisions taken: (robot's position, H_i, side, odometer, gaps known closed) - ``_repeats``
         self.hits: list[tuple[Point, Point, int, float, int]] = []
+
+    def _guard(self, sc: Scan, obs: SensorData, v: float, w: float) -> float:
+        """The shared guard, except in a gap whose width estimate passed the gap rule (at least
+        2 (r + gap_margin), so the disk has ``gap_margin`` on each side in its middle): there it keeps
+        the disk ``gap_guard`` (3 cm) clear of every return, or, when it already is closer, no closer
+        than it is and never within ``gap_floor`` (1 cm). The shared guard's 5 cm (and its 3 cm floor,
+        which the nearest of many noisy returns in a 0.61 m gap undercuts) would leave the disk no
+        room to be off the middle by the controller's error, and stop it for good in the gap."""
+        if self.state != "gap" or not self.gate_open:
+            return super()._guard(sc, obs, v, w)
+        need = self.r + self.gap_guard
+        now = sc.nearest()
+        if now < need:
+            need = max(self.r + self.gap_floor, now - 0.005)
+        for frac in (1.0, 0.5, 0.25, 0.1):
+            vv = v * frac
+            if arc_clearance(sc.px, sc.py, sc.hit, sc.x, sc.y, sc.th, vv, w, self.guard_time, 10) >= need:
+                return vv
+        return 0.0
 
     # the scan seen as obstacles ----------------------------------------------------------------
     def _walk(self, sc: Scan, beam: int, s: int):
@@ -547,6 +575,8 @@ class MBug(VehiclePlanner):
         a = self.offset + 0.1
         self.gate = ((M[0] - a * n[0], M[1] - a * n[1]), M, (M[0] + a * n[0], M[1] + a * n[1]), n)
         self.gate_since = None
+        self.widths = []  # the gap's width in each scan since the gate opened (``passage_width``)
+        self.gate_open = False  # the width estimate said the gap is wide enough: committed
         self.state = "gap"
 
     def _through_gap(self, obs: SensorData, sc: Scan, events: list) -> Decision | None:
@@ -559,20 +589,32 @@ class MBug(VehiclePlanner):
             self.gate = None
             self.state = "passing"
             return None
-        # the passage narrows further in (a channel), or the robot makes no headway in it for
-        # ``gap_time`` (the guard keeps it from a gap the noise makes look too narrow): this side has
-        # closed after all - remember the gap as shut
+        # the gap's width, from several scans: the median of its width in the first ``width_scans``
+        # scans since the gate opened (the passage from ``before`` in front of M to B:
+        # ``passage_width``); narrower than the gap rule's 2 (r + gap_margin), or no headway in it for
+        # ``gap_time``: this side has closed after all - remember the gap as shut. Once the estimate
+        # has found the gap wide enough, the decision is kept (only no headway undoes it).
         if self.gate_since is None or dist(x, self.gate_since[0]) > 0.05:
             self.gate_since = (x, obs.t)
-        f, bi = sc.free(math.atan2(n[1], n[0]), self.r + 0.02, max(0.0, dist(M, B) - along))
-        if (bi >= 0 and f < 0.1 and along < 0.0) or obs.t - self.gate_since[1] > self.gap_time:
+        narrow = False
+        why = "no headway in the gap"
+        if not self.gate_open:
+            if len(self.widths) < self.width_scans:
+                self.widths.append(passage_width(sc.px, sc.py, sc.hit, M, n, self.width_before, dist(M, B)))
+            if len(self.widths) >= self.width_scans or along > -self.width_before:
+                width = float(np.median(self.widths))
+                narrow = width < self.gap + self.width_tol
+                self.gate_open = not narrow
+                why = (f"the gap measures {width:.3f} m < {self.gap:.2f} + {self.width_tol:g} m over "
+                       f"{len(self.widths)} scans")
+        if narrow or obs.t - self.gate_since[1] > self.gap_time:
             self.closed = np.vstack([self.closed, [[M[0], M[1], self.track[0], self.track[1]]]])
             self.gate_since = None
             self.gate = None
             self.state = "passing"
             self.side = -self.side
             self.decisions += 1
-            events.append(("switch", x, "the gap narrows: the other side"))
+            events.append(("switch", x, f"{why}: the other side"))
             return None
         v, w = self.pp.follow_segment(obs.pose, A, B)
         return Decision(v, w, events=tuple(events), mode="gap", aim=M)
