@@ -187,14 +187,18 @@ def fit_gap(px, py, hit, ranges, cyclic: bool, x: float, y: float, radius: float
 
 
 
-def passage_width(px, py, hit, m, n, before: float, beyond: float, side: float = 1.0, k: int = 3) -> float:
+def passage_width(px, py, hit, m, n, before: float, beyond: float, side: float = 1.0, k: int = 3
+                  ) -> tuple[float, float, float, float, float]:
     """The width of the passage through the point ``m`` along the unit direction ``n`` (a gap's
     middle and its normal), as one scan shows it: the returns whose coordinate along n (from m) is in
     [-before, beyond] and whose lateral offset (along n turned by +90 degrees) is within ``side`` of m
     are split into the two sides of the line m + s n (lateral >= 0 and < 0); the width is the k-th
-    smallest distance between a return of one side and a return of the other (inf when a side shows
-    none). The k-th rather than the smallest: the smallest of many noisy distances is biased low by the
-    noise; the distance does not depend on how well m and n are known (only the split does)."""
+    smallest distance between a return of one side and a return of the other. The k-th rather than
+    the smallest: the smallest of many noisy distances is biased low by the noise; the distance does
+    not depend on how well m and n are known (only the split does).
+
+    Returns (width, then that pair of returns: xa, ya on the side lateral >= 0, xb, yb on the other);
+    (inf, nan, nan, nan, nan) when a side shows no return."""
     hit = np.asarray(hit, dtype=bool)
     x = np.asarray(px)[hit] - m[0]
     y = np.asarray(py)[hit] - m[1]
@@ -204,6 +208,9 @@ def passage_width(px, py, hit, m, n, before: float, beyond: float, side: float =
     x, y, lat = x[keep], y[keep], lat[keep]
     a, b = lat >= 0.0, lat < 0.0
     if not a.any() or not b.any():
-        return math.inf
-    d = np.sort(np.hypot(x[a][:, None] - x[b][None, :], y[a][:, None] - y[b][None, :]), axis=None)
-    return float(d[min(k, d.size) - 1])
+        return math.inf, math.nan, math.nan, math.nan, math.nan
+    xa, ya, xb, yb = x[a], y[a], x[b], y[b]
+    d = np.hypot(xa[:, None] - xb[None, :], ya[:, None] - yb[None, :])
+    flat = np.argsort(d, axis=None, kind="stable")[min(k, d.size) - 1]
+    i, j = divmod(int(flat), d.shape[1])
+    return (float(d[i, j]), float(xa[i] + m[0]), float(ya[i] + m[1]), float(xb[j] + m[0]), float(yb[j] + m[1]))

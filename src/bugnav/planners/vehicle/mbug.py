@@ -264,6 +264,7 @@ class MBug(VehiclePlanner):
         self.width_scans = 8  # a gap's width is the median of its width in this many scans, ...
         self.width_before = 0.15  # ... over the passage from this far in front of its middle to B, m
         self.width_tol = 0.005  # ... and must be at least the gap rule's plus this (its error), m
+        self.width_k = 2  # ... its width in one scan: the k-th smallest distance across (passage_width)
 
     def _begin(self) -> None:
         self.offset = self.r + self.margin  # L/2 + margin
@@ -287,6 +288,7 @@ class MBug(VehiclePlanner):
         self.gate_open = False  # the width estimate found the gap wide enough
         self.pass_since: tuple[Point, float] | None = None  # ... and while passing
         self.g = self.gap  # the gap of this step's walks: ``gap + 0.02`` to decide, ``gap`` to keep to it
+        self.switched: tuple[Point, int] | None = None  # where the last switch was made, the side closed
         self.odometer = 0.0  # distance driven so far (from the odometry poses), m
         self.last: Point | None = None
         # the decisions taken: (robot's position, H_i, side, odometer, gaps known closed) - ``_repeats``
@@ -482,12 +484,17 @@ class MBug(VehiclePlanner):
             self._remember_closed()
             self.pass_since = None
             e, yb, yd, _, _ = self._walk(sc, beam, -s)
+            if e >= 0 and self.switched is not None and self.switched[1] == -s and dist(x, self.switched[0]) < 0.3:
+                # the other side closed here a moment ago (within 0.3 m): it has not opened again
+                # because this one closed - no change of the conditions; both sides are closed from here
+                e = -1
             if e < 0:
                 if sc.runs(self.g)[3]:  # one run closes the whole scan: no way out anywhere
                     return self._sleep(events)
                 # both ends of this obstacle look closed from here, but the scan is not: keep passing
                 # the point tracked, on the same side, until a way out shows again
                 return self._drive_pass(obs, sc, events, beam, s, None)
+            self.switched = (x, s)  # where the side s closed
             s = self.side = -s
             self.decisions += 1
             events.append(("switch", x, f"the {'cw' if s > 0 else 'ccw'} side closed"
@@ -565,15 +572,19 @@ class MBug(VehiclePlanner):
                 return True
         return False
 
-    def _open_gate(self, x: Point, E: Point, Y: Point) -> None:
-        M = (0.5 * (E[0] + Y[0]), 0.5 * (E[1] + Y[1]))
-        w = dist(E, Y)
-        t = ((Y[0] - E[0]) / w, (Y[1] - E[1]) / w)
+    def _square_gate(self, x: Point, M: Point, t: Point) -> None:
+        """The gate through the middle M of a gap whose sides lie along the unit direction t: from A,
+        offset + 0.1 before M, to B as far beyond, square to the gap (away from the robot at x)."""
         n = (-t[1], t[0])
         if (M[0] - x[0]) * n[0] + (M[1] - x[1]) * n[1] < 0:
             n = (-n[0], -n[1])
         a = self.offset + 0.1
         self.gate = ((M[0] - a * n[0], M[1] - a * n[1]), M, (M[0] + a * n[0], M[1] + a * n[1]), n)
+
+    def _open_gate(self, x: Point, E: Point, Y: Point) -> None:
+        M = (0.5 * (E[0] + Y[0]), 0.5 * (E[1] + Y[1]))
+        w = dist(E, Y)
+        self._square_gate(x, M, ((Y[0] - E[0]) / w, (Y[1] - E[1]) / w))
         self.gate_since = None
         self.widths = []  # the gap's width in each scan since the gate opened (``passage_width``)
         self.gate_open = False  # the width estimate said the gap is wide enough: committed
@@ -600,11 +611,21 @@ class MBug(VehiclePlanner):
         why = "no headway in the gap"
         if not self.gate_open:
             if len(self.widths) < self.width_scans:
-                self.widths.append(passage_width(sc.px, sc.py, sc.hit, M, n, self.width_before, dist(M, B)))
+                row = passage_width(sc.px, sc.py, sc.hit, M, n, self.width_before, dist(M, B), k=self.width_k)
+                self.widths.append(row)
             if len(self.widths) >= self.width_scans or along > -self.width_before:
-                width = float(np.median(self.widths))
+                rows = np.array(self.widths)
+                width = float(np.median(rows[:, 0]))
                 narrow = width < self.gap + self.width_tol
                 self.gate_open = not narrow
+                if self.gate_open:
+                    # drive the middle of the throat the scans showed: the median of the narrowest
+                    # pairs' middles, square to the median of their directions
+                    ok = np.isfinite(rows[:, 0])
+                    mid = np.median(0.5 * (rows[ok, 1:3] + rows[ok, 3:5]), axis=0)
+                    ang = np.median(np.arctan2(rows[ok, 2] - rows[ok, 4], rows[ok, 1] - rows[ok, 3]))
+                    self._square_gate(x, (float(mid[0]), float(mid[1])), (math.cos(ang), math.sin(ang)))
+                    A, M, B, n = self.gate
                 why = (f"the gap measures {width:.3f} m < {self.gap:.2f} + {self.width_tol:g} m over "
                        f"{len(self.widths)} scans")
         if narrow or obs.t - self.gate_since[1] > self.gap_time:
@@ -612,6 +633,7 @@ class MBug(VehiclePlanner):
             self.gate_since = None
             self.gate = None
             self.state = "passing"
+            self.switched = (x, self.side)
             self.side = -self.side
             self.decisions += 1
             events.append(("switch", x, f"{why}: the other side"))
