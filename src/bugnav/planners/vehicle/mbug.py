@@ -85,6 +85,9 @@ def walk_obstacle(px, py, hit, ranges, labels, run_start, run_end, full, b0, s, 
     headway through them) - seen from afar and obliquely, a gap's far side shows its returns farther
     on than its corner and the gap looks wider than it is.
 
+    And an end seen through a closed gap (the ray to it crosses the segment from a run's end to the
+    nearest return of another run closer than ``gap``) closes the side: the robot cannot get there.
+
     Returns (endpoint beam or -1 when the side is closed, the beam of the nearest return of another
     run beyond the endpoint within half a turn (-1: none), its distance to the endpoint, the first
     return after which the walk went on past beams beyond the range (rule c; -1: none) - where a
@@ -140,9 +143,7 @@ def walk_obstacle(px, py, hit, ranges, labels, run_start, run_end, full, b0, s, 
             P = X - s
             if cyclic:
                 P %= n
-            # (the return before X on a run the walk took: along a face seen at a grazing angle every
-            # return may be a run of its own)
-            if 0 <= P < n and hit[P] and visited[labels[P]]:
+            if 0 <= P < n and hit[P] and labels[P] == cur:
                 ux = px[X] - px[P]
                 uy = py[X] - py[P]
                 lu = math.hypot(ux, uy)
@@ -211,8 +212,52 @@ def walk_obstacle(px, py, hit, ranges, labels, run_start, run_end, full, b0, s, 
                 visited[nxt] = True
                 cur = nxt
                 continue
+        if _through_closed(px, py, hit, labels, run_start, run_end, X, ox, oy, gap, n, cyclic):
+            # an end seen through a closed gap: the robot cannot get there on this side (the room's
+            # wall seen through the slit between it and a wall's end)
+            return -1, -1, math.inf, edge
         return X, near, dnear, edge
     return -1, -1, math.inf, edge
+
+
+@nb.njit(cache=True)
+def _through_closed(px, py, hit, labels, run_start, run_end, X, ox, oy, gap, n, cyclic):
+    """Is the return X seen through a closed gap: does the ray to it cross, short of it, the segment
+    from a run's end to the nearest return of another run within ``gap`` of it (within half a turn
+    beyond the end)?"""
+    for r in range(run_start.shape[0]):
+        for side in (1, -1):
+            A = run_end[r] if side > 0 else run_start[r]
+            best = gap
+            B = -1
+            for k in range(1, n // 2 + 1):
+                jj = A + side * k
+                if cyclic:
+                    jj %= n
+                elif jj < 0 or jj >= n:
+                    break
+                if hit[jj] and labels[jj] != r:
+                    d = math.hypot(px[jj] - px[A], py[jj] - py[A])
+                    if d < best:
+                        best = d
+                        B = jj
+            if B >= 0 and A != X and B != X and _behind(ox, oy, px[X], py[X], px[A], py[A], px[B], py[B]):
+                return True
+    return False
+
+
+@nb.njit(cache=True)
+def _behind(ox, oy, x, y, ax, ay, bx, by):
+    """Does the ray from (ox, oy) to (x, y) cross the segment (ax, ay)-(bx, by) short of (x, y) (more
+    than 5 cm, the noise, before it)?"""
+    dx, dy = x - ox, y - oy
+    ex, ey = bx - ax, by - ay
+    den = dx * ey - dy * ex
+    if den == 0.0:
+        return False
+    t = ((ax - ox) * ey - (ay - oy) * ex) / den  # along the ray (1: the point)
+    u = ((ax - ox) * dy - (ay - oy) * dx) / den  # along the segment
+    return 0.0 < t and 0.0 <= u <= 1.0 and (1.0 - t) * math.hypot(dx, dy) > 0.05
 
 
 def pass_heading(x: Point, q: Point, offset: float, side: int, k: float = 3.0, phi_max: float = math.pi / 3
