@@ -190,3 +190,47 @@ def test_bugs_reach_through_a_gap_next_to_the_m_line(planner):
             r = run(sc, planner, direction="right" if mirror else "left", seed=seed)
             assert r.outcome == "reached", (planner, rot, mirror, seed, r.outcome, r.reason)
             assert r.path_length < 15.0, (planner, rot, mirror, seed, r.path_length)  # not round the room
+
+
+# --- passage_width: a gap's width in one scan (M-Bug's gap estimate) ---------------------------------
+def test_passage_width_is_the_kth_distance_across_the_passage():
+    from bugnav.planners.vehicle.gaps import passage_width
+
+    # m = (0, 0), n = +x: lateral = y. Side y >= 0: (0, 0.30), (0.1, 0.31); side y < 0: (0, -0.31),
+    # (0.05, -0.30); out of the window: (-0.3, 0) (along < -before), (1.0, 0) (beyond), (0, 1.5) (side)
+    px = np.array([0.0, 0.1, 0.0, 0.05, -0.3, 1.0, 0.0, 0.2])
+    py = np.array([0.30, 0.31, -0.31, -0.30, 0.0, 0.0, 1.5, 0.0])
+    hit = np.array([True] * 7 + [False])  # the last beam has no return
+    sides = ([(0, 0.3), (0.1, 0.31)], [(0, -0.31), (0.05, -0.3)])
+    d = sorted(math.hypot(a[0] - b[0], a[1] - b[1]) for a in sides[0] for b in sides[1])
+    w1, xa, ya, xb, yb = passage_width(px, py, hit, (0.0, 0.0), (1.0, 0.0), 0.15, 0.5, k=1)
+    assert w1 == pytest.approx(d[0]) and (xa, ya, xb, yb) == (0.0, 0.30, 0.05, -0.30)  # 0.6021 m
+    assert passage_width(px, py, hit, (0.0, 0.0), (1.0, 0.0), 0.15, 0.5, k=2)[0] == pytest.approx(d[1])
+    assert passage_width(px, py, hit, (0.0, 0.0), (1.0, 0.0), 0.15, 0.5, k=9)[0] == pytest.approx(d[-1])
+    # a window from 0.35 m before m takes (-0.3, 0) (lateral 0: the side y >= 0); nearest across it:
+    # (0, -0.31), hypot(0.3, 0.31) = 0.431 m
+    assert passage_width(px, py, hit, (0.0, 0.0), (1.0, 0.0), 0.35, 0.5, k=1)[0] == pytest.approx(math.hypot(0.3, 0.31))
+    # one side empty: inf
+    assert passage_width(px[:2], py[:2], hit[:2], (0.0, 0.0), (1.0, 0.0), 0.15, 0.5)[0] == math.inf
+
+
+@pytest.mark.parametrize("a", [0.0, 0.7, 2.0, -2.6])
+@pytest.mark.parametrize("shift", [(0.0, 0.0), (3.5, -7.25)])
+def test_passage_width_does_not_depend_on_the_frame(a, shift):
+    """Rotated and shifted with its middle and normal, a noisy scan of a 0.61 m gap gives the same
+    width; the middle known 2 cm off and the normal 3 degrees off give the same width too (the split
+    of the sides does not change)."""
+    from bugnav.planners.vehicle.gaps import passage_width
+
+    rng = np.random.default_rng(1)
+    y = np.concatenate([rng.uniform(0.305, 0.9, 20), -rng.uniform(0.305, 0.9, 20)])
+    x = rng.uniform(-0.1, 0.2, 40)
+    hit = np.ones(40, dtype=bool)
+    ref = passage_width(x, y, hit, (0.0, 0.0), (1.0, 0.0), 0.15, 0.5)[0]
+    c, s = math.cos(a), math.sin(a)
+    X, Y = c * x - s * y + shift[0], s * x + c * y + shift[1]
+    assert passage_width(X, Y, hit, shift, (c, s), 0.15, 0.5)[0] == pytest.approx(ref, abs=1e-12)
+    b = a + math.radians(3)
+    m = (shift[0] - 0.02 * s, shift[1] + 0.02 * c)
+    assert passage_width(X, Y, hit, m, (math.cos(b), math.sin(b)), 0.15, 0.5)[0] == pytest.approx(ref, abs=1e-12)
+    assert ref >= 0.61

@@ -309,6 +309,7 @@ class MBug(VehiclePlanner):
         self.width_scans = 8  # a gap's width is the median of its width in this many scans, ...
         self.width_before = 0.15  # ... over the passage from this far in front of its middle to B, m
         self.width_tol = 0.005  # ... and must be at least the gap rule's plus this (its error), m
+        self.gap_beyond = 1.0  # ... and the way through it must be free this far beyond it, m
         self.width_k = 2  # ... its width in one scan: the k-th smallest distance across (passage_width)
 
     def _begin(self) -> None:
@@ -635,6 +636,15 @@ class MBug(VehiclePlanner):
         self.gate_open = False  # the width estimate said the gap is wide enough: committed
         self.state = "gap"
 
+    def _blocked_beyond(self, sc: Scan, M: Point, n: Point, reach: float) -> bool:
+        """Is there a return within r - 0.05 of the line from M along n, between M and ``reach``
+        beyond it?"""
+        x = sc.px[sc.hit] - M[0]
+        y = sc.py[sc.hit] - M[1]
+        along = x * n[0] + y * n[1]
+        lat = np.abs(-x * n[1] + y * n[0])
+        return bool(np.any((along > 0.0) & (along <= reach) & (lat < self.r - 0.05)))
+
     def _through_gap(self, obs: SensorData, sc: Scan, events: list) -> Decision | None:
         """Drive square through the gap's middle M (from A, offset + 0.1 before it, to B as far
         beyond); past B go on passing the endpoint (None: back to the passing step)."""
@@ -673,6 +683,11 @@ class MBug(VehiclePlanner):
                     A, M, B, n = self.gate
                 why = (f"the gap measures {width:.3f} m < {self.gap:.2f} + {self.width_tol:g} m over "
                        f"{len(self.widths)} scans")
+                # and it must lead somewhere: no return within r - 5 cm of the line square through its
+                # middle, from M to ``gap_beyond`` past B (a comb's slot is a gap with a bottom)
+                if self.gate_open and self._blocked_beyond(sc, M, n, dist(M, B) + self.gap_beyond):
+                    narrow, self.gate_open = True, False
+                    why = f"the way through the gap is blocked within {self.gap_beyond:g} m beyond it"
         if narrow or obs.t - self.gate_since[1] > self.gap_time:
             self.closed = np.vstack([self.closed, [[M[0], M[1], self.track[0], self.track[1]]]])
             self.gate_since = None
