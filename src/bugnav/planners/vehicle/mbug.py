@@ -19,8 +19,12 @@ sides closed the paper's robot "sleeps until the conditions change"; here the ru
 Gaps. Two obstacles closer than ``2 (r + gap_margin)`` (the disk's width plus a safety margin on each
 side) are one obstacle for the boundary walk: the gap is closed. A wider gap is a way out; when it is
 narrower than ``2 offset`` the endpoint cannot be passed at the offset, and the robot goes through
-the gap's middle, square to it (``gap``). A gap found closed (the side closes at it, or the robot
-makes no headway there for ``gap_time``) is remembered, and no later walk takes it as a way out.
+the gap's middle, square to it (``gap``). There the gap is decided once, on the median of its width
+in ``width_scans`` scans (:func:`~bugnav.planners.vehicle.gaps.passage_width`): at least
+``2 (r + gap_margin) + width_tol`` and free on its axis ``gap_beyond`` past it, it is driven with a
+3 cm guard (``gap_guard``); else it is closed. A gap found closed (the side closes at it, the estimate
+is under the rule, or the robot makes no headway there for ``gap_time``) is remembered, and no later
+walk takes it as a way out.
 
 A run ends ``failed`` ("loop") when a decision repeats: a hit taken from where an earlier one was, at
 the same hit point, on the same side, with no gap found closed since (:meth:`MBug._repeats`).
