@@ -19,8 +19,12 @@ sides closed the paper's robot "sleeps until the conditions change"; here the ru
 Gaps. Two obstacles closer than ``2 (r + gap_margin)`` (the disk's width plus a safety margin on each
 side) are one obstacle for the boundary walk: the gap is closed. A wider gap is a way out; when it is
 narrower than ``2 offset`` the endpoint cannot be passed at the offset, and the robot goes through
-the gap's middle, square to it (``gap``). A gap found closed (the side closes at it, or the robot
-makes no headway there for ``gap_time``) is remembered, and no later walk takes it as a way out.
+the gap's middle, square to it (``gap``). There the gap is decided once, on the median of its width
+in ``width_scans`` scans (:func:`~bugnav.planners.vehicle.gaps.passage_width`): at least
+``2 (r + gap_margin) + width_tol`` and free on its axis ``gap_beyond`` past it, it is driven with a
+3 cm guard (``gap_guard``); else it is closed. A gap found closed (the side closes at it, the estimate
+is under the rule, or the robot makes no headway there for ``gap_time``) is remembered, and no later
+walk takes it as a way out.
 
 A run ends ``failed`` ("loop") when a decision repeats: a hit taken from where an earlier one was, at
 the same hit point, on the same side, with no gap found closed since (:meth:`MBug._repeats`).
@@ -34,26 +38,28 @@ import numba as nb
 import numpy as np
 
 from bugnav.planners.spec import VEHICLE, PlannerSpec
-from bugnav.planners.vehicle.gaps import GAP_MARGIN, GAP_NOISE, closed_gap
+from bugnav.planners.vehicle.gaps import GAP_MARGIN, GAP_NOISE, closed_gap, passage_width
 from bugnav.planners.vehicle.planner import SENSORS, Decision, Scan, VehiclePlanner, bearing, dist, positive
 from bugnav.robots.vehicle.kinematics import wrap_angle
 from bugnav.sensing.endpoints import enlarged_extreme
 from bugnav.sensing.observation import SensorData
+from bugnav.sensing.scan import arc_clearance
 from bugnav.types import FAILED, Point
 
 __all__ = ["MBug", "SPEC", "walk_obstacle", "pass_heading"]
 
 
 @nb.njit(cache=True)
-def _at_edge(ranges, hit, labels, X, back, n, cyclic, max_range):
+def _at_edge(ranges, hit, labels, X, back, n, cyclic, max_range, visited):
     """Does the boundary seen at beam X leave the sensor's range just beyond it? Its range, carried
-    on by one beam at its rate of change from the beam before it (``back``: the side of the run), is
-    within 5 cm (the noise) of ``max_range``."""
+    on by one beam at its rate of change from the beam before it (``back``: the side of the run; a
+    return of X's run, or of a run the walk took - ``visited``, None for none: seen at a grazing
+    angle every return may be a run of its own), is within 5 cm (the noise) of ``max_range``."""
     P = X + back
     if cyclic:
         P %= n
     slope = 0.0
-    if 0 <= P < n and hit[P] and labels[P] == labels[X]:
+    if 0 <= P < n and hit[P] and (labels[P] == labels[X] or (visited is not None and visited[labels[P]])):
         slope = abs(ranges[X] - ranges[P])
     return ranges[X] + slope + 0.05 >= max_range
 
@@ -83,15 +89,21 @@ def walk_obstacle(px, py, hit, ranges, labels, run_start, run_end, full, b0, s, 
     headway through them) - seen from afar and obliquely, a gap's far side shows its returns farther
     on than its corner and the gap looks wider than it is.
 
+    And an end seen through a closed gap (the ray to it crosses the segment from a run's end to the
+    nearest return of another run closer than ``gap``) closes the side: the robot cannot get there.
+
     Returns (endpoint beam or -1 when the side is closed, the beam of the nearest return of another
-    run beyond the endpoint within half a turn (-1: none), its distance to the endpoint).
+    run beyond the endpoint within half a turn (-1: none), its distance to the endpoint, the first
+    return after which the walk went on past beams beyond the range (rule c; -1: none) - where a
+    side that closes may still open, out of the sensor's sight).
     """
     n = px.shape[0]
     if b0 < 0 or not hit[b0] or full:
-        return -1, -1, math.inf
+        return -1, -1, math.inf, -1
     nruns = run_start.shape[0]
     cur = labels[b0]
     visited[cur] = True
+    edge = -1  # the first return after which the walk went on past beams beyond the range (rule c)
     for _ in range(nruns + 1):
         X = run_end[cur] if s > 0 else run_start[cur]
         Y = -1
@@ -125,7 +137,7 @@ def walk_obstacle(px, py, hit, ranges, labels, run_start, run_end, full, b0, s, 
         if q >= 0:
             nxt = labels[q]
             if visited[nxt]:
-                return -1, -1, math.inf
+                return -1, -1, math.inf, edge
             visited[nxt] = True
             cur = nxt
             continue
@@ -147,11 +159,13 @@ def walk_obstacle(px, py, hit, ranges, labels, run_start, run_end, full, b0, s, 
                     lat = abs(wx * uy - wy * ux) / lu
                     grazing = along > 0.0 and lw <= 2.5 * lu + 0.1 and lat <= 0.03 + 0.05 * lw
         if Y >= 0 and ((not empty_between and ranges[Y] < ranges[X]) or grazing
-                       or (empty_between and _at_edge(ranges, hit, labels, X, -s, n, cyclic, far)
-                           and _at_edge(ranges, hit, labels, Y, s, n, cyclic, far))):
+                       or (empty_between and _at_edge(ranges, hit, labels, X, -s, n, cyclic, far, visited)
+                           and _at_edge(ranges, hit, labels, Y, s, n, cyclic, far, None))):
+            if empty_between and edge < 0:
+                edge = X
             nxt = labels[Y]
             if visited[nxt]:
-                return -1, -1, math.inf
+                return -1, -1, math.inf, edge
             visited[nxt] = True
             cur = nxt
             continue
@@ -165,7 +179,7 @@ def walk_obstacle(px, py, hit, ranges, labels, run_start, run_end, full, b0, s, 
             if shut:
                 nxt = labels[near]
                 if visited[nxt]:
-                    return -1, -1, math.inf
+                    return -1, -1, math.inf, edge
                 visited[nxt] = True
                 cur = nxt
                 continue
@@ -198,12 +212,56 @@ def walk_obstacle(px, py, hit, ranges, labels, run_start, run_end, full, b0, s, 
             if not through:
                 nxt = labels[near]
                 if visited[nxt]:
-                    return -1, -1, math.inf
+                    return -1, -1, math.inf, edge
                 visited[nxt] = True
                 cur = nxt
                 continue
-        return X, near, dnear
-    return -1, -1, math.inf
+        if _through_closed(px, py, hit, labels, run_start, run_end, X, ox, oy, gap, n, cyclic):
+            # an end seen through a closed gap: the robot cannot get there on this side (the room's
+            # wall seen through the slit between it and a wall's end)
+            return -1, -1, math.inf, edge
+        return X, near, dnear, edge
+    return -1, -1, math.inf, edge
+
+
+@nb.njit(cache=True)
+def _through_closed(px, py, hit, labels, run_start, run_end, X, ox, oy, gap, n, cyclic):
+    """Is the return X seen through a closed gap: does the ray to it cross, short of it, the segment
+    from a run's end to the nearest return of another run within ``gap`` of it (within half a turn
+    beyond the end)?"""
+    for r in range(run_start.shape[0]):
+        for side in (1, -1):
+            A = run_end[r] if side > 0 else run_start[r]
+            best = gap
+            B = -1
+            for k in range(1, n // 2 + 1):
+                jj = A + side * k
+                if cyclic:
+                    jj %= n
+                elif jj < 0 or jj >= n:
+                    break
+                if hit[jj] and labels[jj] != r:
+                    d = math.hypot(px[jj] - px[A], py[jj] - py[A])
+                    if d < best:
+                        best = d
+                        B = jj
+            if B >= 0 and A != X and B != X and _behind(ox, oy, px[X], py[X], px[A], py[A], px[B], py[B]):
+                return True
+    return False
+
+
+@nb.njit(cache=True)
+def _behind(ox, oy, x, y, ax, ay, bx, by):
+    """Does the ray from (ox, oy) to (x, y) cross the segment (ax, ay)-(bx, by) short of (x, y) (more
+    than 5 cm, the noise, before it)?"""
+    dx, dy = x - ox, y - oy
+    ex, ey = bx - ax, by - ay
+    den = dx * ey - dy * ex
+    if den == 0.0:
+        return False
+    t = ((ax - ox) * ey - (ay - oy) * ex) / den  # along the ray (1: the point)
+    u = ((ax - ox) * dy - (ay - oy) * dx) / den  # along the segment
+    return 0.0 < t and 0.0 <= u <= 1.0 and (1.0 - t) * math.hypot(dx, dy) > 0.05
 
 
 def pass_heading(x: Point, q: Point, offset: float, side: int, k: float = 3.0, phi_max: float = math.pi / 3
@@ -250,6 +308,13 @@ class MBug(VehiclePlanner):
         self.gap_margin = positive("gap_margin", gap_margin)
         self.repeat_dist = 0.3  # a hit point this close to an earlier one, same side: a repeat, m
         self.repeat_lap = 2.0  # ... once the robot has driven this far since, m
+        self.gap_guard = 0.03  # the guard's clearance in a gap found wide enough (3 noise deviations), m
+        self.gap_floor = 0.01  # ... and the least it lets the disk keep there (one deviation), m
+        self.width_scans = 8  # a gap's width is the median of its width in this many scans, ...
+        self.width_before = 0.15  # ... over the passage from this far in front of its middle to B, m
+        self.width_tol = 0.005  # ... and must be at least the gap rule's plus this (its error), m
+        self.gap_beyond = 1.0  # ... and the way through it must be free this far beyond it, m
+        self.width_k = 2  # ... its width in one scan: the k-th smallest distance across (passage_width)
 
     def _begin(self) -> None:
         self.offset = self.r + self.margin  # L/2 + margin
@@ -269,21 +334,44 @@ class MBug(VehiclePlanner):
         self.closed = np.zeros((0, 4))
         self.edge: tuple[Point, Point] | None = None  # this side's endpoint and the return beyond it
         self.gate_since: tuple[Point, float] | None = None  # (where, when) the robot last moved in a gap
+        self.widths: list[float] = []  # the gap's width in each scan since its gate opened
+        self.gate_open = False  # the width estimate found the gap wide enough
         self.pass_since: tuple[Point, float] | None = None  # ... and while passing
         self.g = self.gap  # the gap of this step's walks: ``gap + 0.02`` to decide, ``gap`` to keep to it
+        self.switched: tuple[Point, int] | None = None  # where the last switch was made, the side closed
         self.odometer = 0.0  # distance driven so far (from the odometry poses), m
         self.last: Point | None = None
         # the decisions taken: (robot's position, H_i, side, odometer, gaps known closed) - ``_repeats``
         self.hits: list[tuple[Point, Point, int, float, int]] = []
 
+    def _guard(self, sc: Scan, obs: SensorData, v: float, w: float) -> float:
+        """The shared guard, except in a gap whose width estimate passed the gap rule (at least
+        2 (r + gap_margin), so the disk has ``gap_margin`` on each side in its middle): there it keeps
+        the disk ``gap_guard`` (3 cm) clear of every return, or, when it already is closer, no closer
+        than it is and never within ``gap_floor`` (1 cm). The shared guard's 5 cm (and its 3 cm floor,
+        which the nearest of many noisy returns in a 0.61 m gap undercuts) would leave the disk no
+        room to be off the middle by the controller's error, and stop it for good in the gap."""
+        if self.state != "gap" or not self.gate_open:
+            return super()._guard(sc, obs, v, w)
+        need = self.r + self.gap_guard
+        now = sc.nearest()
+        if now < need:
+            need = max(self.r + self.gap_floor, now - 0.005)
+        for frac in (1.0, 0.5, 0.25, 0.1):
+            vv = v * frac
+            if arc_clearance(sc.px, sc.py, sc.hit, sc.x, sc.y, sc.th, vv, w, self.guard_time, 10) >= need:
+                return vv
+        return 0.0
+
     # the scan seen as obstacles ----------------------------------------------------------------
     def _walk(self, sc: Scan, beam: int, s: int):
         labels, rs, re, full = sc.runs(self.g)
         vis = np.zeros(len(rs), dtype=np.bool_)
-        e, yb, yd = walk_obstacle(sc.px, sc.py, sc.hit, sc.ranges, labels, rs, re, full, beam, s, self.g,
-                                  sc.cyclic, vis, self.far, sc.x, sc.y, 2.0 * self.offset, self.depth,
-                                  self.closed[:, 0], self.closed[:, 1], self.closed[:, 2], self.closed[:, 3])
-        return int(e), int(yb), float(yd), vis
+        e, yb, yd, edge = walk_obstacle(sc.px, sc.py, sc.hit, sc.ranges, labels, rs, re, full, beam, s, self.g,
+                                        sc.cyclic, vis, self.far, sc.x, sc.y, 2.0 * self.offset, self.depth,
+                                        self.closed[:, 0], self.closed[:, 1], self.closed[:, 2],
+                                        self.closed[:, 3])
+        return int(e), int(yb), float(yd), vis, int(edge)
 
     def _same_obstacle(self, sc: Scan, b: int, s: int, label: int) -> bool:
         """Is the return of beam ``b`` on the obstacle whose side-s endpoint is in run ``label``: does
@@ -339,12 +427,24 @@ class MBug(VehiclePlanner):
         self.g = self.gap + GAP_NOISE
         to_goal = obs.goal_bearing()
         best = None
+        beyond = None
         for s in (1, -1):
-            e = self._walk(sc, beam, s)[0]
+            e, _, _, _, edge = self._walk(sc, beam, s)
+            if e < 0 and edge >= 0:
+                # this side closed only past beams beyond the range: its way out may lie out of sight
+                # there; the return before them is where the boundary leaves the range
+                e, far_side = edge, True
+            else:
+                far_side = False
             if e >= 0:
                 a = abs(wrap_angle(math.atan2(sc.py[e] - x[1], sc.px[e] - x[0]) - to_goal))
-                if best is None or a < best[0]:
+                if far_side:
+                    if beyond is None or a < beyond[0]:
+                        beyond = (a, s, e)
+                elif best is None or a < best[0]:
                     best = (a, s, e)
+        if best is None:
+            best = beyond  # both sides look closed: the one that may open beyond the range
         if best is None:
             if sc.runs(self.g)[3]:  # one run closes the whole scan: no way out anywhere
                 return self._sleep(events)
@@ -427,19 +527,24 @@ class MBug(VehiclePlanner):
         if self.pass_since is None or dist(x, self.pass_since[0]) > 0.05:
             self.pass_since = (x, obs.t)
         stuck = obs.t - self.pass_since[1] > self.gap_time
-        e, yb, yd, _ = (-1, -1, math.inf, None) if stuck else self._walk(sc, beam, s)
+        e, yb, yd, _, _ = (-1, -1, math.inf, None, -1) if stuck else self._walk(sc, beam, s)
         if e < 0:  # the chosen side has closed: the conditions changed, take the other side
             if stuck and self.edge is None and self.track is not None:
                 self.edge = (self.track, self.track)
             self._remember_closed()
             self.pass_since = None
-            e, yb, yd, _ = self._walk(sc, beam, -s)
+            e, yb, yd, _, _ = self._walk(sc, beam, -s)
+            if e >= 0 and self.switched is not None and self.switched[1] == -s and dist(x, self.switched[0]) < 0.3:
+                # the other side closed here a moment ago (within 0.3 m): it has not opened again
+                # because this one closed - no change of the conditions; both sides are closed from here
+                e = -1
             if e < 0:
                 if sc.runs(self.g)[3]:  # one run closes the whole scan: no way out anywhere
                     return self._sleep(events)
                 # both ends of this obstacle look closed from here, but the scan is not: keep passing
                 # the point tracked, on the same side, until a way out shows again
                 return self._drive_pass(obs, sc, events, beam, s, None)
+            self.switched = (x, s)  # where the side s closed
             s = self.side = -s
             self.decisions += 1
             events.append(("switch", x, f"the {'cw' if s > 0 else 'ccw'} side closed"
@@ -517,17 +622,32 @@ class MBug(VehiclePlanner):
                 return True
         return False
 
-    def _open_gate(self, x: Point, E: Point, Y: Point) -> None:
-        M = (0.5 * (E[0] + Y[0]), 0.5 * (E[1] + Y[1]))
-        w = dist(E, Y)
-        t = ((Y[0] - E[0]) / w, (Y[1] - E[1]) / w)
+    def _square_gate(self, x: Point, M: Point, t: Point) -> None:
+        """The gate through the middle M of a gap whose sides lie along the unit direction t: from A,
+        offset + 0.1 before M, to B as far beyond, square to the gap (away from the robot at x)."""
         n = (-t[1], t[0])
         if (M[0] - x[0]) * n[0] + (M[1] - x[1]) * n[1] < 0:
             n = (-n[0], -n[1])
         a = self.offset + 0.1
         self.gate = ((M[0] - a * n[0], M[1] - a * n[1]), M, (M[0] + a * n[0], M[1] + a * n[1]), n)
+
+    def _open_gate(self, x: Point, E: Point, Y: Point) -> None:
+        M = (0.5 * (E[0] + Y[0]), 0.5 * (E[1] + Y[1]))
+        w = dist(E, Y)
+        self._square_gate(x, M, ((Y[0] - E[0]) / w, (Y[1] - E[1]) / w))
         self.gate_since = None
+        self.widths = []  # the gap's width in each scan since the gate opened (``passage_width``)
+        self.gate_open = False  # the width estimate said the gap is wide enough: committed
         self.state = "gap"
+
+    def _blocked_beyond(self, sc: Scan, M: Point, n: Point, reach: float) -> bool:
+        """Is there a return within r - 0.05 of the line from M along n, between M and ``reach``
+        beyond it?"""
+        x = sc.px[sc.hit] - M[0]
+        y = sc.py[sc.hit] - M[1]
+        along = x * n[0] + y * n[1]
+        lat = np.abs(-x * n[1] + y * n[0])
+        return bool(np.any((along > 0.0) & (along <= reach) & (lat < self.r - 0.05)))
 
     def _through_gap(self, obs: SensorData, sc: Scan, events: list) -> Decision | None:
         """Drive square through the gap's middle M (from A, offset + 0.1 before it, to B as far
@@ -539,20 +659,48 @@ class MBug(VehiclePlanner):
             self.gate = None
             self.state = "passing"
             return None
-        # the passage narrows further in (a channel), or the robot makes no headway in it for
-        # ``gap_time`` (the guard keeps it from a gap the noise makes look too narrow): this side has
-        # closed after all - remember the gap as shut
+        # the gap's width, from several scans: the median of its width in the first ``width_scans``
+        # scans since the gate opened (the passage from ``before`` in front of M to B:
+        # ``passage_width``); narrower than the gap rule's 2 (r + gap_margin), or no headway in it for
+        # ``gap_time``: this side has closed after all - remember the gap as shut. Once the estimate
+        # has found the gap wide enough, the decision is kept (only no headway undoes it).
         if self.gate_since is None or dist(x, self.gate_since[0]) > 0.05:
             self.gate_since = (x, obs.t)
-        f, bi = sc.free(math.atan2(n[1], n[0]), self.r + 0.02, max(0.0, dist(M, B) - along))
-        if (bi >= 0 and f < 0.1 and along < 0.0) or obs.t - self.gate_since[1] > self.gap_time:
+        narrow = False
+        why = "no headway in the gap"
+        if not self.gate_open:
+            if len(self.widths) < self.width_scans:
+                row = passage_width(sc.px, sc.py, sc.hit, M, n, self.width_before, dist(M, B), k=self.width_k)
+                self.widths.append(row)
+            if len(self.widths) >= self.width_scans or along > -self.width_before:
+                rows = np.array(self.widths)
+                width = float(np.median(rows[:, 0]))
+                narrow = width < self.gap + self.width_tol
+                self.gate_open = not narrow
+                if self.gate_open:
+                    # drive the middle of the throat the scans showed: the median of the narrowest
+                    # pairs' middles, square to the median of their directions
+                    ok = np.isfinite(rows[:, 0])
+                    mid = np.median(0.5 * (rows[ok, 1:3] + rows[ok, 3:5]), axis=0)
+                    ang = np.median(np.arctan2(rows[ok, 2] - rows[ok, 4], rows[ok, 1] - rows[ok, 3]))
+                    self._square_gate(x, (float(mid[0]), float(mid[1])), (math.cos(ang), math.sin(ang)))
+                    A, M, B, n = self.gate
+                why = (f"the gap measures {width:.3f} m < {self.gap:.2f} + {self.width_tol:g} m over "
+                       f"{len(self.widths)} scans")
+                # and it must lead somewhere: no return within r - 5 cm of the line square through its
+                # middle, from M to ``gap_beyond`` past B (a comb's slot is a gap with a bottom)
+                if self.gate_open and self._blocked_beyond(sc, M, n, dist(M, B) + self.gap_beyond):
+                    narrow, self.gate_open = True, False
+                    why = f"the way through the gap is blocked within {self.gap_beyond:g} m beyond it"
+        if narrow or obs.t - self.gate_since[1] > self.gap_time:
             self.closed = np.vstack([self.closed, [[M[0], M[1], self.track[0], self.track[1]]]])
             self.gate_since = None
             self.gate = None
             self.state = "passing"
+            self.switched = (x, self.side)
             self.side = -self.side
             self.decisions += 1
-            events.append(("switch", x, "the gap narrows: the other side"))
+            events.append(("switch", x, f"{why}: the other side"))
             return None
         v, w = self.pp.follow_segment(obs.pose, A, B)
         return Decision(v, w, events=tuple(events), mode="gap", aim=M)
