@@ -45,14 +45,25 @@ def _queries(world: World, rng: np.random.Generator, n: int):
 
 
 def _same_answers(world: World, seed: int, n: int = 150) -> None:
-    """The grid index (forced, whatever the world's size) and every edge give the same bits."""
+    """The compiled scan of every edge (a world's first queries), then the grid index (forced, whatever
+    the world's size), and the numpy test of every edge give the same bits."""
     import bugnav.world.world as W
 
     rng = np.random.default_rng(seed)
     small, W.SMALL_WORLD_EDGES = W.SMALL_WORLD_EDGES, -1
+    args = (world.tol.length, world.tol.angle, world.edges, world.edge_len, world.vert_out_angle, world.vert_wedge)
     try:
+        world._scans_left = n // 3  # about a third of the queries scan, then the index is built
+        moves = 0
         for p, q in _queries(world, rng, n):
-            assert repr(world.first_contact(p, q)) == repr(world.first_contact_all(p, q)), (p, q)
+            want = world.first_contact_all(p, q)
+            assert repr(world.first_contact(p, q)) == repr(want), (p, q)
+            dist = math.hypot(q[0] - p[0], q[1] - p[1])
+            moves += dist > world.tol.length  # a query that tests edges (else: None, nothing tested)
+            assert ("_contact_index" in world.__dict__) == (moves > n // 3), moves
+            if dist > world.tol.length:  # the scan itself, past the point where the world stopped using it
+                hit = world._contact(*contact.scan(p, q, *args))
+                assert repr(hit) == repr(want), (p, q)
     finally:
         W.SMALL_WORLD_EDGES = small
 
@@ -111,6 +122,30 @@ def test_entries_agree_with_shapely():
                 assert not inner.intersects(shapely.LineString([p, (p[0] + (d - 1e-6) * ux, p[1] + (d - 1e-6) * uy)]))
             if d + 1e-5 < L:
                 assert polys.contains(shapely.Point(p[0] + (d + 1e-7) * ux, p[1] + (d + 1e-7) * uy)), (p, q, d)
+
+
+def test_a_world_scans_its_first_queries_then_builds_the_index_once():
+    """A one-off run of a few straight moves builds no grid (World.SCAN_QUERIES scans of every edge);
+    the next query builds it, once, and every later query walks it."""
+    import bugnav.world.world as W
+
+    w = World(random_scene(9))
+    assert len(w.edges) > W.SMALL_WORLD_EDGES and W.SCAN_QUERIES >= 4
+    w.warm_contact()  # loads the scan's kernel, builds nothing
+    rng = np.random.default_rng(9)
+    qs = [q for q in _queries(w, rng, 400) if math.dist(*q) > w.tol.length][:W.SCAN_QUERIES + 3]
+    for p, q in qs[:W.SCAN_QUERIES]:
+        w.first_contact(p, q)
+    assert "_contact_index" not in w.__dict__
+    w.first_contact(*qs[W.SCAN_QUERIES])
+    index = w.__dict__["_contact_index"]
+    for p, q in qs[W.SCAN_QUERIES + 1:]:
+        w.first_contact(p, q)
+    assert w.__dict__["_contact_index"] is index
+    w2 = World(random_scene(9))
+    assert w2._contact_index is not None  # built now (a world used many times): warm_contact walks it
+    w2.warm_contact()
+    assert repr(w2.first_contact(*qs[0])) == repr(World(random_scene(9)).first_contact(*qs[0]))
 
 
 def test_without_numba_the_index_falls_back_to_every_edge(monkeypatch):

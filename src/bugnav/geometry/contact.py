@@ -31,7 +31,7 @@ import numpy as np
 from bugnav.geometry.grid import register_once, register_segments, slab_cols, slab_rows
 from bugnav.geometry.jit import HAVE_NUMBA, numba
 
-__all__ = ["ContactIndex", "first_contact_all", "HAVE_KERNEL"]
+__all__ = ["ContactIndex", "first_contact_all", "scan", "HAVE_KERNEL"]
 
 TWO_PI = 2.0 * math.pi
 
@@ -128,14 +128,17 @@ def _query(px, py, qx, qy, dx, dy, dist, ang, tl, tang, edges, edge_len, vert_ou
                 wy = ay - py
                 ln = edge_len[j]
                 denom = ux * ey - uy * ex
-                cr = -denom / ln
-                t = (wx * ey - wy * ex) / denom
-                s = (wx * uy - wy * ux) / denom * ln
-                if cr > tang and t > lo and t < hi and s > tl and s < ln - tl:
-                    if t < best or (t == best and j < best_j):
-                        best = t
-                        best_j = j
-                        best_s = s
+                if denom < 0.0 or not tang >= 0.0:  # else cr = -denom / ln <= 0 <= tang (see _scan)
+                    cr = -denom / ln
+                    if cr > tang:
+                        t = (wx * ey - wy * ex) / denom
+                        if t > lo and t < hi:
+                            s = (wx * uy - wy * ux) / denom * ln
+                            if s > tl and s < ln - tl:
+                                if t < best or (t == best and j < best_j):
+                                    best = t
+                                    best_j = j
+                                    best_s = s
                 tv = wx * ux + wy * uy
                 off = abs(wx * uy - wy * ux)
                 if off <= tl and tv > lo and tv < hi:
@@ -150,6 +153,75 @@ def _query(px, py, qx, qy, dx, dy, dist, ang, tl, tang, edges, edge_len, vert_ou
     if best_j >= 0:
         return 1, best_j, best, best_s
     return 0, -1, math.inf, 0.0
+
+
+@_kernel
+def _scan(px, py, qx, qy, dx, dy, dist, ang, tl, tang, edges, edge_len, vert_out, vert_wedge):
+    """Every edge in one compiled pass, with :func:`_query`'s float expressions and ties (the
+    smallest distance, then the lowest edge index): ``(kind, edge, t, s)`` as :func:`first_contact_all`
+    gives it. What a world's first queries use, before its grid is worth building (:func:`scan`)."""
+    ux = dx / dist
+    uy = dy / dist
+    lo = tl
+    hi = dist - tl
+    best = math.inf
+    best_j = -1
+    best_s = 0.0
+    vbest = math.inf
+    vbest_j = -1
+    for j in range(edges.shape[0]):
+        ax = edges[j, 0]
+        ay = edges[j, 1]
+        ex = edges[j, 2] - ax
+        ey = edges[j, 3] - ay
+        wx = ax - px
+        wy = ay - py
+        ln = edge_len[j]
+        denom = ux * ey - uy * ex
+        # the crossing test of first_contact_all, its divisions made only where the test can pass: with
+        # denom >= 0 (or NaN) cr = -denom / ln is <= 0 or NaN, never > tang >= 0 (the values compared
+        # are the same floats, so the answer is the same bits)
+        if denom < 0.0 or not tang >= 0.0:
+            cr = -denom / ln
+            if cr > tang:
+                t = (wx * ey - wy * ex) / denom
+                if t > lo and t < hi:
+                    s = (wx * uy - wy * ux) / denom * ln
+                    if s > tl and s < ln - tl:
+                        if t < best or (t == best and j < best_j):
+                            best = t
+                            best_j = j
+                            best_s = s
+        tv = wx * ux + wy * uy
+        off = abs(wx * uy - wy * ux)
+        if off <= tl and tv > lo and tv < hi:
+            rho = (ang - vert_out[j]) % (2.0 * math.pi)
+            if rho > tang and rho < vert_wedge[j] - tang:
+                if tv < vbest or (tv == vbest and j < vbest_j):
+                    vbest = tv
+                    vbest_j = j
+    if vbest_j >= 0 and vbest < best:
+        return 2, vbest_j, vbest, 0.0
+    if best_j >= 0:
+        return 1, best_j, best, best_s
+    return 0, -1, math.inf, 0.0
+
+
+def scan(p, q, tl: float, tang: float, edges: np.ndarray, edge_len: np.ndarray, vert_out: np.ndarray,
+         vert_wedge: np.ndarray) -> tuple[int, int, float, float]:
+    """:meth:`ContactIndex.query` without an index: every edge tested in one compiled pass (``edges``
+    C-contiguous float64), bit for bit :func:`first_contact_all`'s answer. A one-off run makes a few
+    contact queries; a pass over E edges costs about a sixteenth of building the grid
+    (:class:`bugnav.world.world.World` scans until the scans have cost about that, then builds it)."""
+    px, py = float(p[0]), float(p[1])
+    qx, qy = float(q[0]), float(q[1])
+    dx, dy = qx - px, qy - py
+    dist = math.hypot(dx, dy)
+    if not HAVE_KERNEL:
+        return first_contact_all(px, py, dx, dy, dist, tl, tang, edges, edge_len, vert_out, vert_wedge)
+    kind, j, t, s = _scan(px, py, qx, qy, dx, dy, dist, math.atan2(dy, dx), tl, tang, edges, edge_len, vert_out,
+                          vert_wedge)
+    return int(kind), int(j), float(t), float(s)
 
 
 @_kernel

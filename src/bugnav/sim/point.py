@@ -72,7 +72,7 @@ def simulate_point(scene: Scene | PreparedScene, spec: PlannerSpec, plan: Any, p
     prep = scene if isinstance(scene, PreparedScene) else prepare(scene, validate=False)
     scene, world, metrics = prep.scene, prep.world, prep.metrics
     max_length, max_pieces = safety_caps(world, metrics)
-    world.warm_contact()  # the contact index and its kernel ready before the clock starts
+    world.warm_contact()  # the next contact query's kernel loaded before the clock starts
     robot_cls = getattr(plan, "robot_class", PointAutomaton)
     robot = robot_cls(world, scene.start, scene.goal, max_length=max_length, max_pieces=max_pieces,
                       **getattr(plan, "robot_kwargs", {}))

@@ -19,6 +19,7 @@ CSR form (ring ``k`` is ``points[ring_start[k]:ring_start[k] + ring_count[k]]``,
 from __future__ import annotations
 
 import math
+import struct
 from dataclasses import dataclass
 from itertools import chain
 
@@ -81,6 +82,21 @@ def tolerance_of(start: Point, goal: Point, points: np.ndarray) -> Tolerance:
     return Tolerance.for_points([start, goal, *map(tuple, pts.tolist())])  # non-finite: the list rule decides
 
 
+def _flat_points(rings: list, n: int) -> np.ndarray:
+    """(n, 2) float64: the rings' vertices, one after the other. ``struct`` packs the coordinates into
+    the array's buffer in one C loop (a quarter faster than ``numpy.fromiter``, the same doubles: a
+    Python float, int or bool as ``float()`` makes it); anything it refuses (a vertex of other than 2
+    coordinates, a value that is not a number) goes to ``numpy.fromiter``, which raises its own error."""
+    if not n:
+        return np.zeros((0, 2))
+    pts = np.empty((n, 2))
+    try:
+        struct.pack_into(f"{2 * n}d", pts, 0, *chain.from_iterable(chain.from_iterable(rings)))
+        return pts
+    except (struct.error, TypeError, OverflowError):
+        return np.fromiter(chain.from_iterable(chain.from_iterable(rings)), dtype=np.float64, count=2 * n).reshape(n, 2)
+
+
 @dataclass(frozen=True, eq=False)
 class SceneArrays:
     """Every ring of a scene, flat (see the module docstring)."""
@@ -116,8 +132,7 @@ class SceneArrays:
         if len(rings) > 1:
             np.cumsum(count[:-1], out=start[1:])
         n = int(count.sum())
-        pts = (np.fromiter(chain.from_iterable(chain.from_iterable(rings)), dtype=np.float64, count=2 * n)
-               .reshape(n, 2) if n else np.zeros((0, 2)))
+        pts = _flat_points(rings, n)
         finite, scale, magnitude = _extent(scene.start, scene.goal, pts)
         tol = (Tolerance.from_extent(scale, magnitude) if finite
                else Tolerance.for_points([scene.start, scene.goal, *map(tuple, pts.tolist())]))

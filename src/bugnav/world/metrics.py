@@ -159,7 +159,7 @@ def scene_metrics(scene: Scene, arrays: SceneArrays | None = None, polygons=None
     D = scene.D
     if n_obs == 0:
         return SceneMetrics(D, (), (), (), scene)
-    if HAVE_KERNEL and len(a.points) and (a.ring_count > 0).all() and np.isfinite(a.points).all():
+    if HAVE_KERNEL and len(a.points) and (a.finite or np.isfinite(a.points).all()) and (a.ring_count > 0).all():
         return _scene_metrics_compiled(scene, a, polygons)
     pts = a.points
     rid = a.vertex_ring()
@@ -300,10 +300,12 @@ def _kernel(f):
 
 
 @_kernel
-def _metrics_pass(P, start, count, index, owner, n_obs, sx, sy, tx, ty, tl, cross_st, delta):
-    """Per obstacle: perimeter (GEOS's order), float distance from T (a screen), whether its box holds T; the
-    largest |coordinate|; and (``cross_st``) its crossings with ST where the edges near ST (see
-    _segments_near) all cross it cleanly and well apart (_clean_crossings), else -1."""
+def _metrics_pass(P, start, count, index, owner, n_obs, sx, sy, tx, ty, tl, cross_st, delta, limit):
+    """Per obstacle: perimeter (GEOS's order), whether its float distance from T is at most ``limit``
+    (``meets``) and whether that screen is in doubt (``unsure``: its box holds T, or the distance is
+    within the slack of ``limit``, or not finite); how many are in doubt; and (``cross_st``) its
+    crossings with ST where the edges near ST (see _segments_near) all cross it cleanly and well apart
+    (_clean_crossings), else -1."""
     n = P.shape[0]
     perim = np.zeros(n_obs)
     dist = np.full(n_obs, np.inf)
@@ -382,6 +384,13 @@ def _metrics_pass(P, start, count, index, owner, n_obs, sx, sy, tx, ty, tl, cros
             perim[o] += acc
     dist = np.sqrt(dist)
     in_box = (lox <= tx) & (tx <= hix) & (loy <= ty) & (ty <= hiy)
+    slack = 1e-9 * (limit + big + abs(tx) + abs(ty))
+    meets = dist <= limit
+    unsure = in_box | (np.abs(dist - limit) <= slack) | ~np.isfinite(dist)
+    n_unsure = 0
+    for o in range(n_obs):
+        if unsure[o]:
+            n_unsure += 1
     # per obstacle (its candidate edges are consecutive): the number of clean crossings if all of its
     # candidates cross cleanly and well apart (sorted along ST), else -1 (shapely decides)
     cross = np.zeros(n_obs, dtype=np.int64)
@@ -400,7 +409,7 @@ def _metrics_pass(P, start, count, index, owner, n_obs, sx, sy, tx, ty, tl, cros
                     ok = False
         cross[o] = e - k if ok else -1
         k = e
-    return perim, dist, in_box, big, cross
+    return perim, meets, unsure, n_unsure, cross
 
 
 @_kernel
@@ -442,24 +451,21 @@ def _scene_metrics_compiled(scene: Scene, a: SceneArrays, polygons=None) -> Scen
     sx, sy = scene.start
     tx, ty = scene.goal
     delta = max(1e3 * tol.length, 1e-7 * D)
-    perim, dist, in_box, big, fast_cross = _metrics_pass(
+    limit = D + tol.length
+    perim, meets, unsure, n_unsure, fast_cross = _metrics_pass(
         a.points, a.ring_start, a.ring_count, a.ring_index, a.ring_owner, a.n_obstacles, float(sx), float(sy),
-        float(tx), float(ty), tol.length, D > tol.length, delta)
+        float(tx), float(ty), tol.length, D > tol.length, delta, limit)
 
     def poly(i: int):
         return polygons[i] if polygons is not None else obstacle_polygon(scene.obstacles[i])
 
-    limit = D + tol.length
-    slack = 1e-9 * (limit + float(big) + abs(tx) + abs(ty))
-    meets = dist <= limit
-    unsure = in_box | (np.abs(dist - limit) <= slack) | ~np.isfinite(dist)
-    if unsure.any():
+    if n_unsure:
         T = Point(scene.goal)
         for i in np.flatnonzero(unsure).tolist():
             meets[i] = bool(shapely.distance(T, poly(i)) <= limit)
     cross = fast_cross.tolist()  # transversal crossings, well apart: 1 each
     seg = None
-    for i in np.flatnonzero(fast_cross < 0).tolist():
+    for i in [i for i, c in enumerate(cross) if c < 0]:
         seg = seg or LineString([scene.start, scene.goal])
         p = poly(i)
         cross[i] = _crossings(seg, p, tol) if shapely.intersects(seg, p) else 0

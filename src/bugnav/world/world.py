@@ -22,9 +22,9 @@ from functools import cached_property
 
 import numpy as np
 
-from bugnav.geometry.contact import HAVE_KERNEL, ContactIndex, first_contact_all
+from bugnav.geometry.contact import HAVE_KERNEL, ContactIndex, first_contact_all, scan
 from bugnav.geometry.jit import numba
-from bugnav.geometry.polygons import clean_ring_indices, ring_fsums, ring_neighbours, signed_area
+from bugnav.geometry.polygons import _fsum, clean_ring_indices, ring_fsums, ring_neighbours, signed_area
 from bugnav.world.arrays import SceneArrays
 from bugnav.world.scene import Point, Scene
 
@@ -32,6 +32,10 @@ TWO_PI = 2.0 * math.pi
 #: worlds with at most this many edges (a box or two) test every edge per contact query (numpy, no kernel:
 #: a fresh process starts faster); bigger ones walk the grid index (the same answers, bit for bit)
 SMALL_WORLD_EDGES = 16
+#: a bigger world's first contact queries test every edge in one compiled pass (contact.scan); after this
+#: many the grid index is built and walked (a pass costs about a sixteenth of the build: a one-off run
+#: of a few straight moves never builds it, and a long run pays at most about twice the build)
+SCAN_QUERIES = 16
 
 
 def _world_order(a: SceneArrays) -> tuple[np.ndarray, np.ndarray]:
@@ -156,8 +160,12 @@ def _order_pass(pts, start, count, hole, tl):
 @_kernel
 def _edges_pass(pts, idx, sizes):
     """For the kept vertices ``pts[idx]``, rings one after the other: those vertices, the (E, 4) edges,
-    each vertex's previous vertex, each edge's ring, each ring's first edge, and the edge vectors
-    (dx, dy) and the reversed in-edge vectors (-dx, -dy of the previous edge) that _prepare reads."""
+    each vertex's previous vertex, each edge's ring, each ring's first edge; the (7, E) array ``hot``
+    of the rows x, y, ux, uy, edge length, out angle, wedge (what :meth:`World._prepare` computes with
+    numpy: ``math.hypot`` and ``math.atan2`` are libm's ``hypot`` and ``atan2``, which numpy's loops
+    call, and ``%`` is numpy's ``mod``; the tests hold the two to the same bits); and the ring
+    perimeters (``math.fsum`` of their lengths, :func:`~bugnav.geometry.polygons.ring_fsums`) with
+    ``ok`` True, or ``ok`` False (a length not finite or not below 1e300: the caller sums them)."""
     n = idx.shape[0]
     ring_pts = np.empty((n, 2))
     for i in range(n):
@@ -169,6 +177,8 @@ def _edges_pass(pts, idx, sizes):
     first = np.empty(sizes.shape[0], dtype=np.int64)
     dx = np.empty(n)
     dy = np.empty(n)
+    hot = np.empty((7, n))
+    ok = True
     s0 = 0
     for r in range(sizes.shape[0]):
         c = sizes[r]
@@ -180,17 +190,30 @@ def _edges_pass(pts, idx, sizes):
             edges[i, 1] = ring_pts[i, 1]
             edges[i, 2] = ring_pts[j, 0]
             edges[i, 3] = ring_pts[j, 1]
-            dx[i] = ring_pts[j, 0] - ring_pts[i, 0]
-            dy[i] = ring_pts[j, 1] - ring_pts[i, 1]
+            ex = ring_pts[j, 0] - ring_pts[i, 0]
+            ey = ring_pts[j, 1] - ring_pts[i, 1]
+            dx[i] = ex
+            dy[i] = ey
             prev[i] = s0 + c - 1 if q == 0 else i - 1
             edge_ring[i] = r
+            ln = math.hypot(ex, ey)
+            hot[0, i] = ring_pts[i, 0]
+            hot[1, i] = ring_pts[i, 1]
+            hot[2, i] = ex / ln
+            hot[3, i] = ey / ln
+            hot[4, i] = ln
+            hot[5, i] = math.atan2(ey, ex)
+            if not ln < 1e300:
+                ok = False
         s0 += c
-    bdx = np.empty(n)
-    bdy = np.empty(n)
     for i in range(n):
-        bdx[i] = -dx[prev[i]]
-        bdy[i] = -dy[prev[i]]
-    return ring_pts, edges, prev, edge_ring, first, dx, dy, bdx, bdy
+        hot[6, i] = (math.atan2(-dy[prev[i]], -dx[prev[i]]) - hot[5, i]) % TWO_PI
+    perims = np.empty(sizes.shape[0])
+    if ok:
+        partials = np.empty(128)
+        for r in range(sizes.shape[0]):
+            perims[r] = _fsum(hot[4], first[r], first[r] + sizes[r], partials)
+    return ring_pts, edges, prev, edge_ring, first, hot, perims, ok
 
 
 @dataclass(frozen=True)
@@ -208,8 +231,9 @@ class RingInfos(Sequence):
 
     __slots__ = ("_cols", "_made")
 
-    def __init__(self, owner: list[int], hole: list[bool], first: list[int], n: list[int], perimeter: list[float]):
-        self._cols = (owner, hole, first, n, perimeter)
+    def __init__(self, owner: np.ndarray, index: np.ndarray, first: list[int], n: list[int], perimeter: list[float]):
+        """``owner``, ``index``: each ring's obstacle and its place in it (0: the shell), as arrays."""
+        self._cols = (owner, index, first, n, perimeter)
         self._made: list[RingInfo | None] = [None] * len(owner)
 
     def __len__(self) -> int:
@@ -220,8 +244,8 @@ class RingInfos(Sequence):
             return [self[i] for i in range(*k.indices(len(self)))]
         info = self._made[k]
         if info is None:
-            owner, hole, first, n, perimeter = self._cols
-            info = RingInfo(owner[k], hole[k], first[k], n[k], perimeter[k])
+            owner, index, first, n, perimeter = self._cols
+            info = RingInfo(int(owner[k]), bool(index[k] > 0), first[k], n[k], perimeter[k])
             self._made[k] = info
         return info
 
@@ -267,9 +291,12 @@ class World:
         idx, sizes = _world_order(a)  # the kept vertices of every ring, interior on the left
         n_rings = len(sizes)
         if HAVE_KERNEL and len(idx):
-            ring_pts, self.edges, prev, self.edge_ring, first, dx, dy, bdx, bdy = _edges_pass(
+            ring_pts, self.edges, self.edge_prev, self.edge_ring, first, hot, perims, ok = _edges_pass(
                 np.ascontiguousarray(a.points, dtype=np.float64), idx, sizes)
-            self._prepare_from(prev, dx, dy, bdx, bdy)
+            self.edge_len = hot[4]
+            self.edge_u = hot[2:4].T
+            self.vert_out_angle = hot[5]
+            self.vert_wedge = hot[6]
         else:
             ring_pts = a.points[idx]
             first = np.zeros(n_rings, dtype=np.int64)
@@ -279,41 +306,31 @@ class World:
             self.edges = np.hstack([ring_pts, ring_pts[nxt]]) if len(ring_pts) else np.zeros((0, 4))
             self.edge_ring = np.repeat(np.arange(n_rings, dtype=np.int64), sizes)
             self._prepare(prev)
+            hot = np.vstack([ring_pts.T, self.edge_u.T, self.edge_len, self.vert_out_angle, self.vert_wedge])
+            ok = False
         first_py = first.tolist()
         bounds = first_py + [len(ring_pts)]
-        owner = a.ring_owner.tolist()
-        hole = (a.ring_index > 0).tolist()
         self._ring_pts = ring_pts
         self._bounds = bounds
         #: per ring, its perimeter (math.fsum of its edge lengths); their fsum is total_perimeter
-        self.perimeters: list[float] = ring_fsums(self.edge_len, first, sizes).tolist()
+        self.perimeters: list[float] = (perims if ok else ring_fsums(self.edge_len, first, sizes)).tolist()
         self.total_perimeter = math.fsum(self.perimeters)
         self._first_py = first_py
         self._n_py = sizes.tolist()
-        self.ring_info: Sequence[RingInfo] = RingInfos(owner, hole, self._first_py, self._n_py, self.perimeters)
-        # python-float copies for the scalar hot paths, flat (vertex k of ring r: _first_py[r] + k),
-        # filled ring by ring on first use (_fill: a run reads the few rings it meets)
-        e = len(ring_pts)
-        self._made = bytearray(n_rings)
-        self._x_py = [0.0] * e
-        self._y_py = [0.0] * e
-        self._ux_py = [0.0] * e
-        self._uy_py = [0.0] * e
-        self._len_flat = [0.0] * e
-        self._out_py = [0.0] * e
-        self._wedge_py = [0.0] * e
+        self.ring_info: Sequence[RingInfo] = RingInfos(a.ring_owner, a.ring_index, self._first_py, self._n_py,
+                                                            self.perimeters)
+        # python-float copies for the scalar hot paths, made ring by ring on first use (_fill: a run reads
+        # the few rings it meets) from ``_hot``, the (7, E) rows x, y, ux, uy, length, out angle, wedge:
+        # _rc[r] is [xs, ys, uxs, uys, lengths, outs, wedges] of ring r (vertex k at index k), or None
+        self._hot = hot
+        self._scans_left = SCAN_QUERIES
+        self._rc: list[list[list[float]] | None] = [None] * n_rings
 
-    def _fill(self, ring: int) -> None:
+    def _fill(self, ring: int) -> list[list[float]]:
         """The python-float copies of ring ``ring``'s vertices, directions, lengths and wedges."""
-        a, b = self._bounds[ring], self._bounds[ring + 1]
-        self._x_py[a:b] = self._ring_pts[a:b, 0].tolist()
-        self._y_py[a:b] = self._ring_pts[a:b, 1].tolist()
-        self._ux_py[a:b] = self.edge_u[a:b, 0].tolist()
-        self._uy_py[a:b] = self.edge_u[a:b, 1].tolist()
-        self._len_flat[a:b] = self.edge_len[a:b].tolist()
-        self._out_py[a:b] = self.vert_out_angle[a:b].tolist()
-        self._wedge_py[a:b] = self.vert_wedge[a:b].tolist()
-        self._made[ring] = 1
+        c = self._hot[:, self._bounds[ring]:self._bounds[ring + 1]].tolist()
+        self._rc[ring] = c
+        return c
 
     # ------------------------------------------------------------------ preparation
     def _prepare(self, prev: np.ndarray) -> None:
@@ -330,20 +347,6 @@ class World:
         back = np.arctan2(-dy[prev], -dx[prev])  # direction from the vertex back along the in-edge
         self.vert_wedge = np.mod(back - self.vert_out_angle, TWO_PI)
 
-    def _prepare_from(self, prev: np.ndarray, dx: np.ndarray, dy: np.ndarray, bdx: np.ndarray,
-                      bdy: np.ndarray) -> None:
-        """:meth:`_prepare` from the edge vectors computed by _edges_pass (the same numpy calls on the
-        same floats: the same arrays)."""
-        self.edge_len = np.hypot(dx, dy)
-        u = np.empty((len(dx), 2))
-        with np.errstate(invalid="ignore", divide="ignore"):
-            np.divide(dx, self.edge_len, out=u[:, 0])
-            np.divide(dy, self.edge_len, out=u[:, 1])
-        self.edge_u = u
-        self.vert_out_angle = np.arctan2(dy, dx)
-        self.edge_prev = prev
-        self.vert_wedge = np.mod(np.arctan2(bdy, bdx) - self.vert_out_angle, TWO_PI)
-
     # ------------------------------------------------------------------ locations
     @cached_property
     def rings(self) -> list[np.ndarray]:
@@ -352,26 +355,23 @@ class World:
         return [self._ring_pts[b[k]:b[k + 1]] for k in range(len(b) - 1)]
 
     def ring_vertex(self, ring: int, k: int) -> Point:
-        if not self._made[ring]:
-            self._fill(ring)
-        g = self._first_py[ring] + k % self._n_py[ring]
-        return (self._x_py[g], self._y_py[g])
+        c = self._rc[ring] or self._fill(ring)
+        k %= self._n_py[ring]
+        return (c[0][k], c[1][k])
 
     def point_of(self, bp: BoundaryPoint) -> Point:
-        if not self._made[bp.ring]:
-            self._fill(bp.ring)
-        g = self._first_py[bp.ring] + bp.k % self._n_py[bp.ring]
+        c = self._rc[bp.ring] or self._fill(bp.ring)
+        k = bp.k % self._n_py[bp.ring]
         if bp.s == 0.0:
-            return (self._x_py[g], self._y_py[g])
-        return (self._x_py[g] + bp.s * self._ux_py[g], self._y_py[g] + bp.s * self._uy_py[g])
+            return (c[0][k], c[1][k])
+        return (c[0][k] + bp.s * c[2][k], c[1][k] + bp.s * c[3][k])
 
     def snap(self, ring: int, k: int, s: float) -> BoundaryPoint:
         """A boundary point on edge k at distance s, snapped to a vertex within the tolerance."""
-        if not self._made[ring]:
-            self._fill(ring)
+        c = self._rc[ring] or self._fill(ring)
         n = self._n_py[ring]
         k %= n
-        length = self._len_flat[self._first_py[ring] + k]
+        length = c[4][k]
         if s <= self.tol.length:
             return BoundaryPoint(ring, k, 0.0)
         if length - s <= self.tol.length:
@@ -379,44 +379,39 @@ class World:
         return BoundaryPoint(ring, k, s)
 
     def edge_length(self, ring: int, k: int) -> float:
-        if not self._made[ring]:
-            self._fill(ring)
-        return self._len_flat[self._first_py[ring] + k % self._n_py[ring]]
+        c = self._rc[ring] or self._fill(ring)
+        return c[4][k % self._n_py[ring]]
 
     def edge_dir(self, ring: int, k: int) -> tuple[float, float]:
-        if not self._made[ring]:
-            self._fill(ring)
-        g = self._first_py[ring] + k % self._n_py[ring]
-        return (self._ux_py[g], self._uy_py[g])
+        c = self._rc[ring] or self._fill(ring)
+        k %= self._n_py[ring]
+        return (c[2][k], c[3][k])
 
     # ------------------------------------------------------------------ local tests
     def vertex_blocks(self, ring: int, k: int, dx: float, dy: float) -> bool:
         """True if direction (dx, dy) from vertex k of ring points strictly into the interior."""
-        if not self._made[ring]:
-            self._fill(ring)
-        g = self._first_py[ring] + (k % self._n_py[ring])
+        c = self._rc[ring] or self._fill(ring)
+        k %= self._n_py[ring]
         if dx == 0.0 and dy == 0.0:
             return False
-        rho = (math.atan2(dy, dx) - self._out_py[g]) % TWO_PI
+        rho = (math.atan2(dy, dx) - c[5][k]) % TWO_PI
         a = self.tol.angle
-        return a < rho < self._wedge_py[g] - a
+        return a < rho < c[6][k] - a
 
     def edge_blocks(self, ring: int, k: int, qx: float, qy: float) -> bool:
         """True if, from an interior point of edge k, the direction toward q enters the interior
         (q lies strictly on the interior side of the edge's line)."""
-        if not self._made[ring]:
-            self._fill(ring)
-        g = self._first_py[ring] + k % self._n_py[ring]
-        return self._ux_py[g] * (qy - self._y_py[g]) - self._uy_py[g] * (qx - self._x_py[g]) > self.tol.length
+        c = self._rc[ring] or self._fill(ring)
+        k %= self._n_py[ring]
+        return c[2][k] * (qy - c[1][k]) - c[3][k] * (qx - c[0][k]) > self.tol.length
 
     def blocked(self, bp: BoundaryPoint, dx: float, dy: float) -> bool:
         """Does motion from boundary point ``bp`` in direction (dx, dy) enter the obstacle?"""
         if bp.s == 0.0:
             return self.vertex_blocks(bp.ring, bp.k, dx, dy)
-        if not self._made[bp.ring]:
-            self._fill(bp.ring)
-        g = self._first_py[bp.ring] + bp.k % self._n_py[bp.ring]
-        ux, uy = self._ux_py[g], self._uy_py[g]
+        c = self._rc[bp.ring] or self._fill(bp.ring)
+        k = bp.k % self._n_py[bp.ring]
+        ux, uy = c[2][k], c[3][k]
         n = math.hypot(dx, dy)
         if n == 0.0:
             return False
@@ -441,6 +436,10 @@ class World:
         if len(self.edges) <= SMALL_WORLD_EDGES:  # every edge at once: no compiled kernel to load
             return self._contact(*first_contact_all(px, py, dx, dy, dist, self.tol.length, self.tol.angle,
                                                     self.edges, self.edge_len, self.vert_out_angle, self.vert_wedge))
+        if self._scans_left > 0 and "_contact_index" not in self.__dict__:  # no index yet: every edge
+            self._scans_left -= 1
+            return self._contact(*scan(p, q, self.tol.length, self.tol.angle, self.edges, self.edge_len,
+                                       self.vert_out_angle, self.vert_wedge))
         kind, j, t, s = self._contact_index.query(p, q, self.tol.length, self.tol.angle, self.edge_len,
                                                   self.vert_out_angle, self.vert_wedge)
         return self._contact(kind, j, t, s)
@@ -461,12 +460,18 @@ class World:
                                                 self.edge_len, self.vert_out_angle, self.vert_wedge))
 
     def warm_contact(self) -> None:
-        """Build the contact index and run its kernel once (numba loads it on its first call), so that
-        a run loop started afterwards pays for neither."""
-        if len(self.edges) > SMALL_WORLD_EDGES:
-            p = (float(self.edges[0, 0]), float(self.edges[0, 1]))
-            self._contact_index.query(p, (p[0] + 1.0, p[1]), self.tol.length, self.tol.angle, self.edge_len,
-                                      self.vert_out_angle, self.vert_wedge)
+        """Load the kernel of the next contact query (numba loads a kernel on its first call), so that a
+        run loop started afterwards does not pay for it: the scan's (on no edges) while the world
+        scans, else the index (built here if it is not yet) and its walk's."""
+        if len(self.edges) <= SMALL_WORLD_EDGES:
+            return
+        p = (float(self.edges[0, 0]), float(self.edges[0, 1]))
+        if self._scans_left > 0 and "_contact_index" not in self.__dict__:
+            scan(p, (p[0] + 1.0, p[1]), self.tol.length, self.tol.angle, self.edges[:0], self.edge_len,
+                 self.vert_out_angle, self.vert_wedge)
+            return
+        self._contact_index.query(p, (p[0] + 1.0, p[1]), self.tol.length, self.tol.angle, self.edge_len,
+                                  self.vert_out_angle, self.vert_wedge)
 
     @cached_property
     def ray_caster(self):
