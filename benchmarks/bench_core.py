@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import pickle
 import statistics
 import sys
 import time
@@ -44,9 +45,10 @@ def _timed(fn, cpu: list | None = None) -> tuple[float, object]:
 
 
 def rtb_rows(repeat: int) -> list[list]:
-    """Bug2, 1000 x 1000 world, 10 and 300 random rectangles: bugnav cold run() (a plain Scene:
-    validation, World, metrics, contact index, planner), run() on a prepared scene, the planner loop
-    alone (Result.wall_time) and RTB's grid Bug2 (planner built on the grid + run), interleaved."""
+    """Bug2, 1000 x 1000 world, 10 and 300 random rectangles: bugnav cold run() (a plain Scene, a fresh
+    copy each time - new objects, so nothing an earlier run made is reused: validation, World,
+    metrics, contact queries, planner), run() on a prepared scene, the planner loop alone
+    (Result.wall_time) and RTB's grid Bug2 (planner built on the grid + run), interleaved."""
     rows = []
     rtb = have_rtb()
     for n in (10, 300):
@@ -62,8 +64,9 @@ def rtb_rows(repeat: int) -> list[list]:
             jobs = ["cold", "prepared", "prepare"] + (["rtb"] if rtb else [])
             jobs = jobs[k % len(jobs):] + jobs[:k % len(jobs)]
             for job in jobs:
-                if job == "cold":
-                    t["cold"].append(_timed(lambda sc=sc: bugnav.run(sc, "bug2"), t["cold_cpu"])[0])
+                if job == "cold":  # a fresh copy of the scene (new objects, nothing of an earlier run's)
+                    fresh = pickle.loads(pickle.dumps(sc))
+                    t["cold"].append(_timed(lambda fresh=fresh: bugnav.run(fresh, "bug2"), t["cold_cpu"])[0])
                 elif job == "prepared":
                     dt, res = _timed(lambda prep=prep: bugnav.run(prep, "bug2"), t["prepared_cpu"])
                     t["prepared"].append(dt)
@@ -87,13 +90,15 @@ def rtb_rows(repeat: int) -> list[list]:
 
 def edge_rows(repeat: int) -> list[list]:
     """The 300-rectangle scene with decoy squares added below it (where the run never goes): the
-    same events, E growing; the planner loop with the grid index and with every edge tested."""
+    same events, E growing; the planner loop with the grid index (built first) and with every edge
+    tested by numpy."""
     rows = []
     bugnav.run(rectangle_field(10), "bug2")  # numba's start-up and kernel loads: bench_cold.py's
     for decoys in (0, 700, 2700, 10700):
         sc = rectangle_field(300, decoys=decoys)
         preps = [_timed(lambda sc=sc: bugnav.prepare(sc)) for _ in range(3)]
         t_prep, prep = statistics.median(t for t, _ in preps), preps[-1][1]
+        prep.world.build_contact_index()  # the grid walk timed (a world's first queries scan every edge)
         r = bugnav.run(prep, "bug2")
         loops = [bugnav.run(prep, "bug2").wall_time for _ in range(repeat)]
         indexed = prep.world.first_contact

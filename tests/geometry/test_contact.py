@@ -143,7 +143,8 @@ def test_a_world_scans_its_first_queries_then_builds_the_index_once():
         w.first_contact(p, q)
     assert w.__dict__["_contact_index"] is index
     w2 = World(random_scene(9))
-    assert w2._contact_index is not None  # built now (a world used many times): warm_contact walks it
+    w2.build_contact_index()  # a world about to answer many queries: built up front, walked from the first
+    assert "_contact_index" in w2.__dict__ and w2._scans_left == W.SCAN_QUERIES
     w2.warm_contact()
     assert repr(w2.first_contact(*qs[0])) == repr(World(random_scene(9)).first_contact(*qs[0]))
 

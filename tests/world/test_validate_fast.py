@@ -219,3 +219,23 @@ def test_a_spent_budget_leaves_the_verdict_to_the_paths_before(monkeypatch):
             m.setattr(V, "FAST_MAX_PIP_TESTS", 3)
             assert not certifies(sc)
             assert verdict(sc) == "ok"
+
+
+def test_s_and_t_near_the_outermost_vertices_and_far_outside_the_grid(monkeypatch):
+    """Rule 5 measures the edges the certificate's grid lists near S and T: a point just outside the
+    grid (beside the extreme vertices, 0.5-3 tolerances off) and one far outside it get the exact
+    path's verdict, and the far one is certified."""
+    for seed in range(6):
+        sc = random_scene(seed)
+        tl = Tolerance.for_points(sc.points()).length
+        pts = [p for o in sc.obstacles for p in o.shell]
+        for pick in (min, max):
+            for axis in (0, 1):
+                v = pick(pts, key=lambda p: p[axis])
+                out = -1.0 if pick is min else 1.0
+                for d in (0.0, 0.5, 1.5, 3.0):
+                    p = (v[0] + out * d * tl, v[1]) if axis == 0 else (v[0], v[1] + out * d * tl)
+                    check(Scene(p, sc.goal, sc.obstacles, name=f"{sc.name}-S{p}"), monkeypatch)
+                    check(Scene(sc.start, p, sc.obstacles, name=f"{sc.name}-T{p}"), monkeypatch)
+        far = Scene((-1e4, 3e4), sc.goal, sc.obstacles, name=f"{sc.name}-far")
+        assert check(far, monkeypatch)

@@ -984,7 +984,10 @@ def sweep_certifies(r: _Rings, tol: Tolerance) -> bool:
 #   with the half-open rule, each edge's side decided by the sign of a float orientation whose
 #   rounding error (below 1e-12 of its terms) cannot flip it, else no certificate;
 # * rule 5: the float distance from S and from T to every edge above tol.length by the slack of
-#   _check_free (GEOS's distance is within rounding of it), and neither inside an obstacle.
+#   _check_free (GEOS's distance is within rounding of it), and neither inside an obstacle. The
+#   edges measured are those the grid lists in the cells meeting the box of twice that distance
+#   about the point (any edge nearer crosses the box, so it is listed there); a point outside the
+#   grid measures the edges of the border cells nearest to it (more than needed, never fewer).
 #
 # Each requirement implies the corresponding check of the certified path above (which implies the
 # exact path's), so a certified scene is one the exact path accepts.
@@ -1166,14 +1169,27 @@ def _fast_kernel(P, start, count, owner, index, n_obs, sx, sy, tx, ty, tl, sin2,
     big = 0.0
     for i in range(n):
         big = max(big, abs(P[i, 0]), abs(P[i, 1]))
+    gx0 = lox - near
+    gy0 = loy - near
     for w in range(2):
         px = sx if w == 0 else tx
         py = sy if w == 0 else ty
         slack = 1e-9 * (tl + big + abs(px) + abs(py))
-        for i in range(n):
-            j = nxt[i]
-            if not pseg(px, py, P[i, 0], P[i, 1], P[j, 0], P[j, 1]) > tl + slack:
-                return False
+        # the edges listed in the grid's cells that meet the box of radius 2 (tl + slack) about the point:
+        # an edge within tl + slack of it crosses that box, and is listed in every cell it meets
+        rr = 2.0 * (tl + slack)
+        c0 = int(min(max(math.floor((px - rr - gx0) / cs), 0.0), nx - 1.0))
+        c1 = int(min(max(math.floor((px + rr - gx0) / cs), 0.0), nx - 1.0))
+        r0 = int(min(max(math.floor((py - rr - gy0) / cs), 0.0), ny - 1.0))
+        r1 = int(min(max(math.floor((py + rr - gy0) / cs), 0.0), ny - 1.0))
+        for row in range(r0, r1 + 1):
+            for col in range(c0, c1 + 1):
+                cell = row * nx + col
+                for k in range(cstart[cell], cstart[cell + 1]):
+                    i = cseg[k]
+                    j = nxt[i]
+                    if not pseg(px, py, P[i, 0], P[i, 1], P[j, 0], P[j, 1]) > tl + slack:
+                        return False
         for o in range(n_obs):
             if bx0[o] <= px <= bx1[o] and by0[o] <= py <= by1[o]:
                 if _pip(px, py, P, nxt, olo[o], ohi[o]) != 0:

@@ -473,6 +473,12 @@ class World:
         self._contact_index.query(p, (p[0] + 1.0, p[1]), self.tol.length, self.tol.angle, self.edge_len,
                                   self.vert_out_angle, self.vert_wedge)
 
+    def build_contact_index(self) -> None:
+        """Build the grid index of the contact queries now (else the first :data:`SCAN_QUERIES` queries
+        scan every edge and the next one builds it): for a world about to answer many queries."""
+        if len(self.edges) > SMALL_WORLD_EDGES:
+            self._contact_index  # noqa: B018 - the cached property, built here
+
     @cached_property
     def ray_caster(self):
         """The ray caster over the edges (:meth:`~bugnav.geometry.raycast.RayCaster.for_world`: oriented,
