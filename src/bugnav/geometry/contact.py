@@ -113,6 +113,7 @@ def _query(px, py, qx, qy, dx, dy, dist, ang, tl, tang, edges, edge_len, vert_ou
     best_s = 0.0
     vbest = math.inf
     vbest_j = -1
+    gated = tang >= 0.0 and tl >= 0.0
     c0, c1 = slab_cols(px, qx, gx0, cs, nx, 0.0)
     for c in range(c0, c1 + 1):
         r0, r1 = slab_rows(px, py, qx, qy, c, gx0, gy0, cs, ny, 0.0)
@@ -128,19 +129,21 @@ def _query(px, py, qx, qy, dx, dy, dist, ang, tl, tang, edges, edge_len, vert_ou
                 wy = ay - py
                 ln = edge_len[j]
                 denom = ux * ey - uy * ex
-                if denom < 0.0 or not tang >= 0.0:  # else cr = -denom / ln <= 0 <= tang (see _scan)
+                tn = wx * ey - wy * ex
+                sn = wx * uy - wy * ux
+                if not gated or (denom < 0.0 and tn < 0.0 and sn < 0.0):  # see _scan
                     cr = -denom / ln
                     if cr > tang:
-                        t = (wx * ey - wy * ex) / denom
+                        t = tn / denom
                         if t > lo and t < hi:
-                            s = (wx * uy - wy * ux) / denom * ln
+                            s = sn / denom * ln
                             if s > tl and s < ln - tl:
                                 if t < best or (t == best and j < best_j):
                                     best = t
                                     best_j = j
                                     best_s = s
                 tv = wx * ux + wy * uy
-                off = abs(wx * uy - wy * ux)
+                off = abs(sn)
                 if off <= tl and tv > lo and tv < hi:
                     rho = (ang - vert_out[j]) % (2.0 * math.pi)
                     if rho > tang and rho < vert_wedge[j] - tang:
@@ -169,6 +172,7 @@ def _scan(px, py, qx, qy, dx, dy, dist, ang, tl, tang, edges, edge_len, vert_out
     best_s = 0.0
     vbest = math.inf
     vbest_j = -1
+    gated = tang >= 0.0 and tl >= 0.0
     for j in range(edges.shape[0]):
         ax = edges[j, 0]
         ay = edges[j, 1]
@@ -178,22 +182,26 @@ def _scan(px, py, qx, qy, dx, dy, dist, ang, tl, tang, edges, edge_len, vert_out
         wy = ay - py
         ln = edge_len[j]
         denom = ux * ey - uy * ex
-        # the crossing test of first_contact_all, its divisions made only where the test can pass: with
-        # denom >= 0 (or NaN) cr = -denom / ln is <= 0 or NaN, never > tang >= 0 (the values compared
-        # are the same floats, so the answer is the same bits)
-        if denom < 0.0 or not tang >= 0.0:
+        tn = wx * ey - wy * ex
+        sn = wx * uy - wy * ux
+        # the crossing test of first_contact_all (cr = -denom / ln > tang, lo < t = tn / denom < hi,
+        # tl < s = sn / denom * ln < ln - tl), its divisions made only where it can pass: with tang,
+        # tl >= 0 (``gated``) it needs cr > 0, t > 0 and s > 0, so denom < 0 (ln > 0), tn < 0 and
+        # sn < 0 - signs, which no rounding of the quotients can change. The floats compared are the
+        # same, so the answer is the same bits.
+        if not gated or (denom < 0.0 and tn < 0.0 and sn < 0.0):
             cr = -denom / ln
             if cr > tang:
-                t = (wx * ey - wy * ex) / denom
+                t = tn / denom
                 if t > lo and t < hi:
-                    s = (wx * uy - wy * ux) / denom * ln
+                    s = sn / denom * ln
                     if s > tl and s < ln - tl:
                         if t < best or (t == best and j < best_j):
                             best = t
                             best_j = j
                             best_s = s
         tv = wx * ux + wy * uy
-        off = abs(wx * uy - wy * ux)
+        off = abs(sn)
         if off <= tl and tv > lo and tv < hi:
             rho = (ang - vert_out[j]) % (2.0 * math.pi)
             if rho > tang and rho < vert_wedge[j] - tang:
