@@ -43,7 +43,7 @@ print(json.dumps(dict(t_import=t_import, first=first, wall=r.wall_time, compile=
 
 CASES = [
     ("bug2, built-in 'block' (5 edges: no kernel)", "'block'", "bug2"),
-    ("bug2, 300 rectangles (1200 edges: grid-indexed contacts)", "rectangle_field(300)", "bug2"),
+    ("bug2, 300 rectangles (1200 edges: compiled contact scans)", "rectangle_field(300)", "bug2"),
     ("tangentbug, built-in 'block' (ray casts)", "'block'", "tangentbug"),
     ("vfh, built-in 'block' (the LIDAR vehicle)", "'block'", "vfh"),
 ]

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
@@ -175,3 +177,29 @@ def test_the_ray_caster_is_built_once_per_world_and_is_the_world_s():
     got = w.ray_caster.cast((0.0, 0.0), angles)
     want = RayCaster.for_world(w).cast((0.0, 0.0), angles)
     assert np.array_equal(got, want) and got[3] == 4.0
+
+
+def test_the_edges_pass_values_are_numpy_s_at_every_magnitude():
+    """The compiled edges pass computes lengths, directions, out angles and wedges with libm's hypot
+    and atan2 and numba's float %, where the numpy construction calls np.hypot, np.arctan2 and np.mod:
+    the same bits on random rings from 1e-300 to 1e300, thin and wide."""
+    from bugnav.world import world as W
+
+    if not W.HAVE_KERNEL:
+        pytest.skip("the compiled pass needs numba")
+    rng = np.random.default_rng(7)
+    for scale in (1e-300, 1e-9, 1.0, 1e6, 1e150, 1e300):
+        sizes = rng.integers(3, 12, 40)
+        pts = rng.normal(size=(int(sizes.sum()), 2)) * scale * rng.choice([1e-8, 1.0, 1e4], (int(sizes.sum()), 1))
+        idx = np.arange(len(pts), dtype=np.int64)
+        _, edges, prev, _, first, hot, perims, ok = W._edges_pass(pts, idx, sizes.astype(np.int64))
+        dx, dy = edges[:, 2] - edges[:, 0], edges[:, 3] - edges[:, 1]
+        ln = np.hypot(dx, dy)
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            want = [edges[:, 0], edges[:, 1], dx / ln, dy / ln, ln, np.arctan2(dy, dx),
+                    np.mod(np.arctan2(-dy[prev], -dx[prev]) - np.arctan2(dy, dx), W.TWO_PI)]
+        for row, w in enumerate(want):
+            assert hot[row].tobytes() == w.tobytes(), (scale, row)
+        if ok:
+            sums = [math.fsum(ln[a:a + n].tolist()) for a, n in zip(first.tolist(), sizes.tolist(), strict=True)]
+            assert perims.tolist() == sums, scale

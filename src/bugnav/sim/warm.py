@@ -23,7 +23,7 @@ __all__ = ["warm_kernels", "main"]
 
 def _scene() -> Scene:
     """A small scene with a few hundred edges (above the World's all-edges threshold, so the contact
-    query walks its grid) and a wall across the M-line."""
+    queries take the compiled scan, then the grid) and a wall across the M-line."""
     obstacles = [Obstacle.of([(4.0, -1.0), (6.0, -1.0), (6.0, 1.0), (4.0, 1.0)])]
     for k in range(70):  # small squares far below the M-line: 280 more edges
         x, y = 0.5 * (k % 35), -6.0 - 0.5 * (k // 35)
@@ -39,6 +39,12 @@ def warm_kernels() -> dict[str, float]:
 
     times: dict[str, float] = {}
     prep = bugnav.prepare(_scene())
+    t0 = time.perf_counter()
+    scanning = bugnav.prepare(_scene())  # a world's first contact queries scan every edge
+    scanning.world.warm_contact()
+    prep.world.build_contact_index()  # then the grid: its build and walk
+    prep.world.warm_contact()
+    times["contact queries"] = time.perf_counter() - t0
     reg = bugnav.planners()
     for name in reg.names():
         t0 = time.perf_counter()
