@@ -153,11 +153,22 @@ class WallTrack:
                 px_, py_, qx_, qy_ = float(sc.px[i]), float(sc.py[i]), float(qx[k]), float(qy[k])
                 mx, my = 0.5 * (px_ + qx_), 0.5 * (py_ + qy_)
                 nx, ny = -(qy_ - py_) / w, (qx_ - px_) / w
-                if self.through is not None and math.hypot(mx - self.through[0], my - self.through[1]) < self.same:
+                across = (mx - sc.x) * nx + (my - sc.y) * ny
+                if abs(across) <= 0.5 * self.r:
+                    # the robot is on the throat's line - in the gap, or in a corridor narrower than the
+                    # follower's width whose cross-section is beside it: the normal points the way the
+                    # robot travels along the followed wall, as the wall follower's tangent does
+                    # (bearing of the followed return - side x 90 deg); a remembered orientation or the
+                    # sign of so small a distance would be the noise's (a robot in a 0.75 m corridor
+                    # then turned to and fro on the spot until it stalled, bug2_worst)
+                    tang = math.atan2(py_ - sc.y, px_ - sc.x) - side * (0.5 * math.pi)
+                    if nx * math.cos(tang) + ny * math.sin(tang) < 0.0:
+                        nx, ny = -nx, -ny
+                elif self.through is not None and math.hypot(mx - self.through[0], my - self.through[1]) < self.same:
                     sx, sy = self.through[2], self.through[3]
                     if nx * sx + ny * sy < 0.0:
                         nx, ny = -nx, -ny
-                elif (mx - sc.x) * nx + (my - sc.y) * ny < 0.0:
+                elif across < 0.0:  # a throat ahead or to the side: away from the robot
                     nx, ny = -nx, -ny
                 self.through = (mx, my, nx, ny)
                 ahead_of = (mx - sc.x) * nx + (my - sc.y) * ny  # how far the throat is, along its normal
@@ -229,10 +240,36 @@ class FollowingBug(VehiclePlanner):
         self.state = "boundary-following"
         self.track = WallTrack(self)
         self.i_wall = -1
+        self.turning: float | None = None  # reversing: the heading to turn to (see _reverse)
 
     def _follow(self, obs: SensorData, sc: Scan, events: list) -> Decision:
         v, w, self.i_wall = self.track.command(obs, sc, self.side)
         return Decision(v, w, events=tuple(events), mode=self.state)
+
+    def _reverse_rule(self, obs: SensorData, sc: Scan, x: Point) -> str | None:
+        """Reverse the local direction here? (the subclass's rule; None: no)."""
+        return None
+
+    def _reverse(self, obs: SensorData, sc: Scan, x: Point, events: list, note: str) -> Decision:
+        """Reverse the local direction at x: turn on the spot (the disk's footprint does not change)
+        until heading the other way along the wall, then follow it with the wall on the other side.
+        "Back at H_i" becomes "back here": the lap from here round to here walks the whole boundary."""
+        events.append(("reverse", x, note))
+        self.side = -self.side
+        self.turning = wrap_angle(obs.pose[2] + math.pi)
+        self.loop = LoopCheck(x, self.revisit_tol)
+        self.gaps = new_watch(self)  # the lap now starts here
+        self.fit_seen = -1.0
+        dec = self._turn(obs, events)
+        return dec if dec is not None else self._follow(obs, sc, events)
+
+    def _turn(self, obs: SensorData, events: list) -> Decision | None:
+        err = wrap_angle(self.turning - obs.pose[2])
+        if abs(err) <= ALIGNED:
+            self.turning = None
+            return None
+        w = math.copysign(self.pp.w_max, err) if abs(err) > 0.5 else 2.0 * err
+        return Decision(0.0, w, events=tuple(events), mode="reversing")
 
 
     def _leave_rule(self, obs: SensorData, sc: Scan, x: Point) -> str | None:  # pragma: no cover
@@ -248,12 +285,20 @@ class FollowingBug(VehiclePlanner):
             self.S = self.line_start = self.prev = x
         events: list[tuple[str, Point, str]] = []
         if self.state == "boundary-following":
+            if self.turning is not None:
+                dec = self._turn(obs, events)
+                if dec is not None:
+                    self.prev = x
+                    return dec
             watch_gaps(self, sc)
             if self.loop.update(obs.pose, self.track.p):
                 return lap_end(self, x, self.state, "back at H_i without a leave point")
             note = self._leave_rule(obs, sc, x)
             if note is None:
                 self.prev = x
+                rev = self._reverse_rule(obs, sc, x)
+                if rev is not None:
+                    return self._reverse(obs, sc, x, events, rev)
                 return self._follow(obs, sc, events)
             events.append(("leave", x, note))
             self.state = "motion-to-goal"
