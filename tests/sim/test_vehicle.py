@@ -117,18 +117,19 @@ def test_vfh_circling_in_environment_2_ends_failed_loop_not_at_the_time_limit():
     assert len(loop) == 1 and r.extra["sim_time"] < 60.0 < r.extra["time_limit"]
 
 
-def test_the_heuristic_vehicle_planners_never_run_to_the_time_limit_on_the_builtin_scenes():
-    """Every one of their timeouts was a loop. (The golden runs are rerun bit for bit by test_golden.py;
-    the one timeout left, DistBug on the vehicle in the spiral, makes progress every lap - its hit
-    points move 0.6 m along the wall each time - so it is no loop.)"""
+def test_no_vehicle_planner_runs_to_the_time_limit_on_the_builtin_scenes():
+    """Every timeout of a heuristic planner was a loop; the last one, DistBug (right) in the spiral,
+    made progress every lap (its hit points moved 0.4 m toward T each time, 75 m apart) and now
+    reverses at its first hit point as the point DistBug does, and reaches T. (The golden runs are
+    rerun bit for bit by test_golden.py; the seeds 0-4 survey is in docs/vehicle.md.)"""
     import json
     from pathlib import Path
 
     runs = json.loads((Path(__file__).resolve().parents[1] / "golden" / "runs.json").read_text())
     heuristic = {s.name for s in bugnav.planners() if s.robot == "vehicle" and not s.complete}
     timeouts = [(e["scene"], e["planner"]) for e in runs if e["outcome"] == "timeout"]
-    assert not [t for t in timeouts if t[1] in heuristic]
-    assert timeouts == [("spiral", "distbug-vehicle")]
+    assert heuristic and not [t for t in timeouts if t[1] in heuristic]
+    assert timeouts == []
 
 
 def test_mbug_in_the_spiral_ends_as_a_loop_not_at_the_time_limit():

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from bugnav.planners.vehicle.following import LoopCheck
+from bugnav.planners.vehicle.following import LoopCheck, RepeatWatch, throat_normal
 
 
 def test_loop_check_ignores_the_opposite_wall_of_a_corridor():
@@ -27,3 +27,66 @@ def test_loop_check_wants_the_same_wall_back_at_h():
         assert not lc.update((0.0, y, math.pi / 2), (0.4, y))
     assert not lc.update((0.0, 0.1, math.pi / 2), (0.4, 0.8))  # another wall point: no loop
     assert lc.update((0.0, 0.1, math.pi / 2), (0.42, 0.05))  # the same wall: a loop
+
+
+def _turned(p, a, shift):
+    c, s = math.cos(a), math.sin(a)
+    return (c * p[0] - s * p[1] + shift[0], s * p[0] + c * p[1] + shift[1])
+
+
+def test_a_throat_on_the_robots_line_is_driven_the_way_the_robot_travels():
+    """A 0.75 m corridor, its cross-section p q beside the robot (on the throat's line): the normal is
+    the way the robot travels along the followed wall - whatever orientation a throat remembered from
+    an earlier step had (it made the robot in bug2_worst turn to and fro on the spot until it
+    stalled). Wall on the right (side -1) travelling +x; the same mirrored (wall on the left), and
+    every copy turned and shifted."""
+    for a, shift in ((0.0, (0.0, 0.0)), (1.0, (3.0, -2.0)), (-2.5, (-40.0, 7.0)), (math.pi / 2, (0.0, 0.0))):
+        def f(p, a=a, shift=shift):
+            return _turned(p, a, shift)
+
+        fwd = (math.cos(a), math.sin(a))
+        back = (-fwd[0], -fwd[1])
+        for side, p, q in ((-1, (0.0, -0.375), (0.0, 0.375)), (1, (0.0, 0.375), (0.0, -0.375))):
+            for x in ((0.0, 0.0), (0.02, 0.1), (-0.03, -0.1)):  # on the line, within r / 2 of it
+                m = f((0.0, 0.0))
+                n = throat_normal(f(p), f(q), f(x), side, (m[0], m[1], back[0], back[1]), 0.3, 0.125)
+                assert math.isclose(n[0], fwd[0], abs_tol=1e-12) and math.isclose(n[1], fwd[1], abs_tol=1e-12)
+                n = throat_normal(f(p), f(q), f(x), side, None, 0.3, 0.125)
+                assert math.isclose(n[0], fwd[0], abs_tol=1e-12) and math.isclose(n[1], fwd[1], abs_tol=1e-12)
+
+
+def test_a_throat_ahead_is_driven_away_from_the_robot_and_keeps_its_orientation():
+    """A 0.6 m gap in line with the followed wall (p its end at the origin, q at (0.6, 0)), the robot
+    0.4 m below: the normal points up, away from the robot's side; a remembered throat (middle within
+    0.3 m) keeps its own orientation; one farther away does not count."""
+    p, q, x = (0.0, 0.0), (0.6, 0.0), (-0.5, -0.4)
+    assert throat_normal(p, q, x, 1, None, 0.3, 0.125) == (0.0, 1.0)
+    assert throat_normal(q, p, x, -1, None, 0.3, 0.125) == (-0.0, 1.0)
+    assert throat_normal(p, q, x, 1, (0.35, 0.05, 0.0, -1.0), 0.3, 0.125) == (-0.0, -1.0)
+    assert throat_normal(p, q, x, 1, (1.0, 0.05, 0.0, -1.0), 0.3, 0.125) == (0.0, 1.0)
+
+
+def test_repeat_watch_ends_only_decisions_that_repeat_without_progress():
+    """Hand-made hits: the same place (within 0.3 m) and side after >= 2 m driven, no more than 5 cm
+    closer to T since: a repeat. Another side, a short lap, or progress toward T: none."""
+    T = (10.0, 0.0)
+    w = RepeatWatch()
+    w.update((0.0, 0.0), T, 0.0)
+    assert w.hit((0.0, 0.0), -1) is None  # H_1, d = 10
+    w.update((0.1, 0.0), T, 1.0)
+    assert w.hit((0.1, 0.0), -1) is None  # 1 m since: too short for a lap (recorded as H_2)
+    w.update((0.0, 3.0), T, 5.0)  # a lap round something, never closer than 9.9
+    assert w.hit((0.2, 0.1), 1) is None  # the other side: another decision (H_3)
+    why = w.hit((0.2, 0.1), -1)
+    # not H_1: the robot has come 0.1 m closer to T since (10 -> 9.9); H_2, 4 m back, with none since
+    assert why is not None and why.startswith("hit point H_4 repeats H_2 (0.10, 0.00)")
+    assert "4.0 m before" in why
+
+    w = RepeatWatch()
+    w.update((0.0, 0.0), T, 0.0)
+    assert w.hit((0.0, 0.0), -1) is None
+    w.update((9.0, 0.5), T, 20.0)  # came within 1.1 of T on the way round: progress
+    w.update((0.0, 0.1), T, 30.0)
+    assert w.hit((0.0, 0.1), -1) is None  # progress since H_1: no loop proved
+    w.update((0.0, 0.0), T, 50.0)
+    assert w.hit((0.05, 0.0), -1) is not None  # but none since H_2: a repeat of H_2

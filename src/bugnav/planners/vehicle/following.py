@@ -17,11 +17,15 @@ from bugnav.robots.vehicle.kinematics import wrap_angle
 from bugnav.sensing.observation import SensorData
 from bugnav.types import FAILED, UNREACHABLE, Point
 
-__all__ = ["LoopCheck", "WallTrack", "FollowingBug", "lap_end"]
+__all__ = ["LoopCheck", "WallTrack", "RepeatWatch", "FollowingBug", "lap_end", "repeat_end"]
 
 
 #: heading within this of the bearing to T: the robot heads toward T (10 degrees), rad
 ALIGNED = math.radians(10.0)
+
+#: a point is in sight when no return comes within this of the ray to it: three deviations of the
+#: LIDAR's range noise (1 cm), m
+SIGHT = 0.03
 
 
 class LoopCheck:
@@ -57,6 +61,36 @@ class LoopCheck:
                 and abs(wrap_angle(pose[2] - self.heading)) < math.pi / 2)
 
 
+def throat_normal(p: Point, q: Point, x: Point, side: int, through: tuple[float, float, float, float] | None,
+                  same: float, on_line: float) -> tuple[float, float]:
+    """The unit normal of the throat pq (p the followed return, q the other obstacle's) that the robot at
+    x, following with the wall on ``side``, drives along through the throat's middle m.
+
+    * x within ``on_line`` of the throat's line - the robot is in the gap, or in a corridor narrower
+      than the follower's width whose cross-section is beside it: the way the robot travels along the
+      followed wall, the wall follower's tangent (bearing of p - side x 90 deg). A remembered
+      orientation, or the sign of so small a distance, would be the noise's: a robot in bug2_worst's
+      0.75 m corridors turned to and fro on the spot there until it stalled;
+    * else, the throat remembered (``through``: middle and normal of the last step's, its middle
+      within ``same`` of m): that one's orientation (the noise moves p and q a little);
+    * else away from the robot: the throat is ahead or beside it, to be passed from its side.
+    """
+    w = math.hypot(q[0] - p[0], q[1] - p[1])
+    nx, ny = -(q[1] - p[1]) / w, (q[0] - p[0]) / w
+    mx, my = 0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1])
+    across = (mx - x[0]) * nx + (my - x[1]) * ny
+    if abs(across) <= on_line:
+        tang = math.atan2(p[1] - x[1], p[0] - x[0]) - side * (0.5 * math.pi)
+        sx, sy = math.cos(tang), math.sin(tang)
+    elif through is not None and math.hypot(mx - through[0], my - through[1]) < same:
+        sx, sy = through[2], through[3]
+    else:
+        sx, sy = nx * across, ny * across
+    if nx * sx + ny * sy < 0.0:
+        nx, ny = -nx, -ny
+    return nx, ny
+
+
 class WallTrack:
     """Follow *one* obstacle's boundary, and drive the gaps next to it that the disk passes with the margin.
 
@@ -76,9 +110,14 @@ class WallTrack:
        ``closed_gap`` <= w < 2 (r + c). If it is an opening (the disk, moved from the robot along the
        throat's normal, is free to 2 (r + c) beyond the throat - not a pocket such as a comb's slot),
        until the robot is past the throat pq it drives square through
-       its middle (pure pursuit on the throat's normal through (p + q) / 2, oriented away from the
-       robot's side and kept while the throat's middle stays within 0.3 m); beyond it, the set distance
-       from the wall is w / 2. The disk is then ``w / 2 - r`` >= GAP_MARGIN clear of each side.
+       its middle (pure pursuit on the throat's normal through (p + q) / 2, oriented by
+       :func:`throat_normal`: away from the robot's side, kept while the throat's middle stays within
+       0.3 m, and the way the robot travels along the wall when it is on the throat's line); beyond
+       it, the set distance from the wall is w / 2. The disk is then ``w / 2 - r`` >= GAP_MARGIN clear
+       of each side. A throat whose middle the robot does not see (a return within ``SIGHT`` of the
+       ray to it) crosses an obstacle and is no gap: seen from beside a comb's tooth, the nearest
+       return past its tip made a "throat" through the tooth, and the robot drove into the tooth
+       until the guard stopped it for good.
 
     ``near``: how far from the robot another obstacle's returns count (r + c + 1 m, the gap watch's).
     """
@@ -129,6 +168,16 @@ class WallTrack:
             self.others = (qx[ahead], qy[ahead])
         return own
 
+    @staticmethod
+    def _seen(sc: Scan, mx: float, my: float) -> bool:
+        """Is the throat's middle in the robot's sight? (no return within ``SIGHT`` of the ray to it).
+        A throat is a way through free space; when its middle is hidden the segment crosses an
+        obstacle - the followed one's far side, seen past its tip (a comb's tooth) - and is no gap."""
+        d = math.hypot(mx - sc.x, my - sc.y)
+        if d <= SIGHT:
+            return True
+        return sc.free(math.atan2(my - sc.y, mx - sc.x), SIGHT, d)[1] < 0
+
     def command(self, obs: SensorData, sc: Scan, side: int) -> tuple[float, float, int]:
         """(v, w, index of the followed return): the wall follower on the followed obstacle, its set
         distance half the gap across from the followed return when that gap is under 2 (r + c)."""
@@ -145,31 +194,15 @@ class WallTrack:
             dq = (qx - sc.px[i]) ** 2 + (qy - sc.py[i]) ** 2
             k = int(np.argmin(dq))
             w = float(np.sqrt(dq[k]))
-            if w < 2.0 * wf.d_ref:
+            px_, py_, qx_, qy_ = float(sc.px[i]), float(sc.py[i]), float(qx[k]), float(qy[k])
+            mx, my = 0.5 * (px_ + qx_), 0.5 * (py_ + qy_)
+            if w < 2.0 * wf.d_ref and self._seen(sc, mx, my):
                 self.d_set = max(0.5 * w, 0.5 * self.gap)
                 # a gap narrower than the follower's width: drive square through the middle of its
                 # throat (the segment from the followed return to the nearest of the other obstacle),
                 # on the throat's normal, away from the side the robot is on
-                px_, py_, qx_, qy_ = float(sc.px[i]), float(sc.py[i]), float(qx[k]), float(qy[k])
-                mx, my = 0.5 * (px_ + qx_), 0.5 * (py_ + qy_)
-                nx, ny = -(qy_ - py_) / w, (qx_ - px_) / w
-                across = (mx - sc.x) * nx + (my - sc.y) * ny
-                if abs(across) <= 0.5 * self.r:
-                    # the robot is on the throat's line - in the gap, or in a corridor narrower than the
-                    # follower's width whose cross-section is beside it: the normal points the way the
-                    # robot travels along the followed wall, as the wall follower's tangent does
-                    # (bearing of the followed return - side x 90 deg); a remembered orientation or the
-                    # sign of so small a distance would be the noise's (a robot in a 0.75 m corridor
-                    # then turned to and fro on the spot until it stalled, bug2_worst)
-                    tang = math.atan2(py_ - sc.y, px_ - sc.x) - side * (0.5 * math.pi)
-                    if nx * math.cos(tang) + ny * math.sin(tang) < 0.0:
-                        nx, ny = -nx, -ny
-                elif self.through is not None and math.hypot(mx - self.through[0], my - self.through[1]) < self.same:
-                    sx, sy = self.through[2], self.through[3]
-                    if nx * sx + ny * sy < 0.0:
-                        nx, ny = -nx, -ny
-                elif across < 0.0:  # a throat ahead or to the side: away from the robot
-                    nx, ny = -nx, -ny
+                nx, ny = throat_normal((px_, py_), (qx_, qy_), (sc.x, sc.y), side, self.through, self.same,
+                                       0.5 * self.r)
                 self.through = (mx, my, nx, ny)
                 ahead_of = (mx - sc.x) * nx + (my - sc.y) * ny  # how far the throat is, along its normal
                 # an opening, not a pocket (a comb's slot): the disk can go on 2 (r + c) beyond the throat
@@ -185,6 +218,49 @@ class WallTrack:
         if i >= 0:
             self.p = (float(sc.px[i]), float(sc.py[i]))
         return v, w_cmd, i
+
+
+class RepeatWatch:
+    """Do the planner's decisions repeat? The rule M-Bug's ``_repeats`` applies, for the vehicle Bugs.
+
+    A Bug's state when it takes a hit point is where the robot is, the side it follows on and how
+    close to T it has come (its progress register: d_min(T) of DistBug; Bug2's d(H_i, T) and
+    TangentBug's d_followed only fall with it). A hit taken within ``dist`` of where an earlier one
+    was, on the same side, after driving at least ``lap`` since and without having come more than
+    ``progress`` closer to T since, starts the same decisions again: the robot would only repeat them
+    (a run with progress - hit points that move toward T, however slowly - is no loop). The run then
+    ends ``failed`` ("loop") at that hit, one period after the loop began.
+
+    ``update(x, T, odometer)`` every step; ``hit(x, side)`` at every hit point: None, or the reason.
+    """
+
+    def __init__(self, dist: float = 0.3, lap: float = 2.0, progress: float = 0.05):
+        self.dist, self.lap, self.progress = dist, lap, progress
+        self.best = math.inf  # the least distance to T so far
+        self.odometer = 0.0
+        self.hits: list[tuple[Point, int, float, float]] = []  # (x, side, odometer, best) per hit
+
+    def update(self, x: Point, T: Point, odometer: float) -> None:
+        self.best = min(self.best, dist(x, T))
+        self.odometer = odometer
+
+    def hit(self, x: Point, side: int) -> str | None:
+        for j, (xj, sj, odo, best) in enumerate(self.hits):
+            if (sj == side and dist(x, xj) <= self.dist and self.odometer - odo >= self.lap
+                    and self.best >= best - self.progress):
+                k = len(self.hits) + 1
+                return (f"hit point H_{k} repeats H_{j + 1} ({xj[0]:.2f}, {xj[1]:.2f}), taken from the same place "
+                        f"on the same side {self.odometer - odo:.1f} m before, no closer to T since "
+                        f"(d = {self.best:.2f} m): the decisions repeat")
+        self.hits.append((x, side, self.odometer, self.best))
+        return None
+
+
+def repeat_end(planner: VehiclePlanner, x: Point, events: list, why: str) -> Decision:
+    """The run's end when its decisions repeat (:class:`RepeatWatch`): ``failed``, reason "loop"."""
+    events.append(("loop", x, why))
+    return Decision(0.0, 0.0, status=FAILED, events=tuple(events), mode="loop",
+                    reason=f"loop: {planner.name}: {why}")
 
 
 def lap_end(planner: VehiclePlanner, x: Point, mode: str, why: str) -> Decision:
@@ -230,6 +306,8 @@ class FollowingBug(VehiclePlanner):
         self.H: Point | None = None
         self.prev: Point | None = None
         self.aligning = False  # just left: turning toward T (see decide)
+        self.odometer = 0.0
+        self.repeats = RepeatWatch()
 
     def _hit(self, x: Point, obs: SensorData) -> None:
         self.H = x
@@ -283,6 +361,8 @@ class FollowingBug(VehiclePlanner):
         x = obs.position
         if self.S is None:
             self.S = self.line_start = self.prev = x
+        self.odometer += abs(obs.velocity[0]) * self.info.dt
+        self.repeats.update(x, obs.goal, self.odometer)
         events: list[tuple[str, Point, str]] = []
         if self.state == "boundary-following":
             if self.turning is not None:
@@ -316,6 +396,9 @@ class FollowingBug(VehiclePlanner):
         if self._blocked_ahead(sc, obs, moving):
             self._hit(x, obs)
             events.append(("hit", x, ""))
+            rep = self.repeats.hit(x, self.side)
+            if rep is not None:
+                return repeat_end(self, x, events, rep)
             return self._follow(obs, sc, events)
         v, w = self.pp.follow_segment(obs.pose, self.line_start, obs.goal)
         return Decision(v, w, events=tuple(events), mode=self.state, aim=obs.goal)

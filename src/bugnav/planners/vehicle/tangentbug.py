@@ -8,7 +8,15 @@ import numpy as np
 
 from bugnav.planners.rules import heuristic
 from bugnav.planners.spec import VEHICLE, PlannerSpec
-from bugnav.planners.vehicle.following import LoopCheck, WallTrack, lap_end, new_watch, watch_gaps
+from bugnav.planners.vehicle.following import (
+    LoopCheck,
+    RepeatWatch,
+    WallTrack,
+    lap_end,
+    new_watch,
+    repeat_end,
+    watch_gaps,
+)
 from bugnav.planners.vehicle.planner import SENSORS, Decision, Scan, VehiclePlanner, bearing, dist
 from bugnav.robots.vehicle.controllers import wall_side
 from bugnav.sensing.endpoints import tangent_point
@@ -58,15 +66,20 @@ class TangentBugVehicle(VehiclePlanner):
         self.offset = self.r + self.clearance
         self.state = "motion-to-goal"
         self.h_best = math.inf
+        self.aim_side = 0  # the side of the endpoint headed for (0: none yet)
         self.side = self.default_side
         self.B: Point | None = None  # where boundary following started
         self.d_followed = math.inf
         self.leave_target: Point | None = None
         self.why = ""
         self._reach_angles = np.linspace(-math.pi, math.pi, self.n_reach, endpoint=False)
+        self.odometer = 0.0
+        self.repeats = RepeatWatch()
 
     def decide(self, obs: SensorData, sc: Scan) -> Decision:
         x = obs.position
+        self.odometer += abs(obs.velocity[0]) * self.info.dt
+        self.repeats.update(x, obs.goal, self.odometer)
         events: list[tuple[str, Point, str]] = []
         if self.state == "boundary-following":
             dec = self._boundary(obs, sc, x, events)
@@ -86,6 +99,7 @@ class TangentBugVehicle(VehiclePlanner):
                 return Decision(v, w, events=tuple(events), mode=self.state, aim=L)
             self.state = "motion-to-goal"
             self.h_best = math.inf
+            self.aim_side = 0
         return self._motion(obs, sc, x, events)
 
     def _motion(self, obs: SensorData, sc: Scan, x: Point, events: list) -> Decision:
@@ -101,12 +115,21 @@ class TangentBugVehicle(VehiclePlanner):
             if not ends:
                 return self._to_obstacle(obs, sc, x, events, "no endpoint: obstacle closes the view")
             best = None
+            cands = []
             for _, side, beam in ends:
                 O = tangent_point(x[0], x[1], float(sc.px[beam]), float(sc.py[beam]), self.offset, side)
                 h_i = heuristic(x, O, T)  # d(x, O_i) + d(O_i, T), as the point TangentBug
+                cands.append((h_i, O, side))
                 if best is None or h_i < best[0]:
                     best = (h_i, O, side)
+            # keep the endpoint headed for unless another is better by more than h_tol: two endpoints
+            # whose h differ by less than the noise made the choice flip every step, the robot turned
+            # to and fro on the spot and stalled (vehicle-comb-s0-056)
+            for c in cands:
+                if c[2] == self.aim_side and c[0] <= best[0] + self.h_tol:
+                    best = c
             h, aim, side = best
+            self.aim_side = side
             if h > self.h_best + self.h_tol:
                 self.side = -side  # CCW endpoint (+1): obstacle on the right -> wall on the right (-1)
                 return self._to_obstacle(obs, sc, x, events, "local minimum of d(x,O_i) + d(O_i,T)")
@@ -141,6 +164,7 @@ class TangentBugVehicle(VehiclePlanner):
         if i < 0:
             self.state = "motion-to-goal"
             self.h_best = math.inf
+            self.aim_side = 0
             return None
         j = int(np.argmin(np.where(sc.hit, sc.ranges, np.inf)))  # the nearest return, all round
         if f <= self.clearance or bool(sc.run_of(i, self.gap)[j]):
@@ -157,6 +181,9 @@ class TangentBugVehicle(VehiclePlanner):
         self.d_followed = math.inf
         self.track = WallTrack(self)  # follow this one obstacle (see WallTrack)
         events.append(("hit", x, why))
+        rep = self.repeats.hit(x, self.side)
+        if rep is not None:
+            return repeat_end(self, x, events, rep)
         v, w, i = self.track.command(obs, sc, self.side)
         if i >= 0:
             self.d_followed = self._followed_min(obs, sc, i)
