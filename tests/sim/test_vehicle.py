@@ -90,6 +90,70 @@ def _watch(poses, dt=0.1):
     return None
 
 
+def _to_and_fro(turns, goal=(5.0, 0.0), v=0.075, approach=0.0):
+    """A robot going up and down the line x = 0 (0.075 m per 0.1 s step), turning at y = +-t for each
+    t of ``turns``; with ``approach``, each pass runs that much nearer the goal (x grows)."""
+    out, x = [], 0.0
+    y, up = 0.0, True
+    for t in turns:
+        target = t if up else -t
+        while (y < target) if up else (y > target):
+            y += v if up else -v
+            out.append((x, y, math.pi / 2 if up else -math.pi / 2))
+        up = not up
+        x += approach
+    return out
+
+
+def _retrace(poses, goal=(5.0, 0.0), dt=0.1):
+    from bugnav.sim.vehicle import LoopWatch, RetraceWatch
+
+    w = LoopWatch(dt)
+    r = RetraceWatch(w)
+    travelled = 0.0
+    for i, p in enumerate(poses):
+        if i:
+            travelled += math.hypot(p[0] - poses[i - 1][0], p[1] - poses[i - 1][1])
+        lap = w.update(p, travelled)
+        period = r.update(math.hypot(p[0] - goal[0], p[1] - goal[1]))
+        if lap or period:
+            return i, lap, period
+    return None
+
+
+def test_to_and_fro_turning_at_other_places_ends_as_a_loop_within_two_periods():
+    """VFH in a slot of concave_pocket, VFH* along u_trap's base: to and fro along one line, turning at
+    a different place each time (2.5 + 0.37 k mod 1 m), so no two laps agree and the loop watch never
+    fires; the retrace rule ends it once a whole period was driven over earlier poses in the same
+    direction, no closer to T - within two periods of the first pass over old ground."""
+    turns = [2.5 + (0.37 * k) % 1.0 for k in range(40)]
+    poses = _to_and_fro(turns)
+    assert _watch(poses) is None  # the loop watch alone: to the time limit
+    got = _retrace(poses)
+    assert got is not None
+    i, lap, period = got
+    assert lap == 0 and period > 0
+    first_repeat = round((turns[0] + turns[0] + turns[1]) / 0.075)  # the second pass up begins
+    assert first_repeat < i <= first_repeat + 2 * period
+    assert abs(period - round((turns[1] + turns[2] + turns[2] + turns[3]) / 0.075)) <= 0.2 * period
+
+
+def test_to_and_fro_that_gets_closer_to_t_or_goes_once_is_no_retrace():
+    turns = [2.5 + (0.37 * k) % 1.0 for k in range(40)]
+    assert _retrace(_to_and_fro(turns, approach=0.1)) is None  # 0.1 m nearer T each pass: progress
+    assert _retrace(_to_and_fro([3.0, 3.0])) is None  # up and down once: out and back, no repeat
+    assert _retrace(_lap_poses(5, 80, grow=0.5)) is None
+
+
+def test_the_retrace_rule_ends_the_heuristic_planners_timeouts_of_the_survey():
+    """VFH in concave_pocket ran to the time limit on LIDAR seed 4 (145 m, 332 s), to and fro in the
+    slot between the blocks; it now ends ``failed`` ("loop") there, long before the limit. The
+    complete planners never get the rule (they have their own)."""
+    r = bugnav.run("concave_pocket", "vfh", seed=4)
+    assert r.outcome == "failed" and r.reason.startswith("loop: drove only over its own earlier poses")
+    assert r.extra["sim_time"] < 0.5 * r.extra["time_limit"]
+
+
 def test_a_circle_driven_round_ends_as_a_loop_within_two_periods():
     lap = 80  # 8 s per lap at dt = 0.1
     got = _watch(_lap_poses(5, lap))

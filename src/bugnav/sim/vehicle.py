@@ -7,7 +7,9 @@ Each control step (period ``dt``):
    stop ``failed`` ("stalled") if the robot has stayed within ``stall_distance`` of one point for
    ``stall_time`` seconds (a heuristic planner stuck in place; a complete planner never is);
    stop ``failed`` ("loop") when the robot has driven the same closed loop twice over (see
-   :class:`LoopWatch`): it would only go on round it until the time limit;
+   :class:`LoopWatch`): it would only go on round it until the time limit; or, for a heuristic
+   planner, when it has driven only over its own earlier poses for a whole period, no closer to T
+   (:class:`RetraceWatch`: to and fro along a wall, turning at a different place each time);
 2. the LIDAR scans from the true pose; the planner receives a
    :class:`~bugnav.sensing.observation.SensorData` (odometry pose, scan, goal) and returns a
    :class:`~bugnav.planners.vehicle.planner.Decision`; a decision with ``status`` (``unreachable`` or
@@ -151,11 +153,52 @@ class LoopWatch:
         return k
 
 
+class RetraceWatch:
+    """Has a heuristic planner driven only over its own old poses for a whole period, no closer to T?
+
+    The loop watch wants two laps that agree all along; a planner going to and fro along a wall (VFH
+    in a slot of ``concave_pocket``, VFH* along the base of ``u_trap``) turns at a slightly different
+    place each time, its laps differ, and it ran to the time limit. This rule uses the loop watch's
+    matches (the latest earlier step at the same pose, heading included, at least ``min_period``
+    back): at step i with a match i - k, it is a loop when at least ``share`` of the steps in
+    (i - k, i] had a match - the whole period was driven over poses driven before, in the same
+    direction - the robot drove at least ``min_lap`` metres in it, and its least distance to T has not
+    fallen by more than ``progress`` since step i - k. The first pass over new ground has no matches,
+    so the rule fires at the earliest at the end of the second pass: within two periods of the loop.
+    A complete planner has its own loop and repeat rules and proofs; the run loop applies this one to
+    the heuristic planners only.
+    """
+
+    def __init__(self, loops: LoopWatch, share: float = 0.9, progress: float = 0.05):
+        self.loops = loops
+        self.share = share
+        self.progress = progress
+        self.repeats = [0]  # repeats[i]: how many of the steps before i had a match
+        self.best: list[float] = []  # least distance to T up to each step
+
+    def update(self, d_goal: float) -> int:
+        """After ``loops.update`` for step i; ``d_goal``: the distance to T there. The period (steps)
+        when the rule fires, else 0."""
+        lw = self.loops
+        i = len(self.best)
+        self.best.append(min(d_goal, self.best[-1]) if self.best else d_goal)
+        self.repeats.append(self.repeats[-1] + (lw.match[i] >= 0))
+        j = lw.match[i]
+        if j < 0:
+            return 0
+        k = i - j
+        if self.repeats[i + 1] - self.repeats[j + 1] < self.share * k:
+            return 0
+        if lw.travelled[i] - lw.travelled[j] < lw.min_lap or self.best[j] - self.best[i] > self.progress:
+            return 0
+        return k
+
+
 def simulate(scene: Scene, planner: Any, *, name: str, drive: DiffDrive | None = None, dt: float = 0.1,
              lidar: LidarSpec | None = None, time_limit: float | None = None, goal_radius: float = 0.05,
              stall_time: float = 10.0, stall_distance: float = 0.05, heading: float | None = None,
              record_poses: bool = False, record_scans: bool = False, params: dict[str, Any] | None = None,
-             world: World | None = None) -> Result:
+             world: World | None = None, retrace: bool = True) -> Result:
     """Run ``planner`` (an object with ``reset(info)`` and ``step(obs) -> Decision``) on ``scene``.
 
     heading : the initial heading; default the direction from the start to the goal.
@@ -163,6 +206,7 @@ def simulate(scene: Scene, planner: Any, *, name: str, drive: DiffDrive | None =
     record_scans : keep every scan the planner received in ``extra["scans"]`` as (beam angles in the
         robot frame, ranges) pairs, with ``extra["scan_index"]`` the path point each was taken at
     world : a prepared World of ``scene`` (built if not given).
+    retrace : apply :class:`RetraceWatch` (the run loop turns it off for the complete planners)
     """
     drive = drive or DiffDrive()
     if not (dt > 0 and math.isfinite(dt)):
@@ -194,6 +238,9 @@ def simulate(scene: Scene, planner: Any, *, name: str, drive: DiffDrive | None =
     anchor = (pose[0], pose[1], 0.0)  # where the robot last moved stall_distance away from, and when
     loops = LoopWatch(dt)
     loops.update(pose, 0.0)
+    retraced = RetraceWatch(loops) if retrace else None
+    if retraced is not None:
+        retraced.update(math.hypot(pose[0] - goal[0], pose[1] - goal[1]))
     t0 = time.perf_counter()
 
     touching = foot.overlaps(pose)
@@ -254,6 +301,13 @@ def simulate(scene: Scene, planner: Any, *, name: str, drive: DiffDrive | None =
             outcome = FAILED
             reason = f"loop: drove the same {period * dt:.1f} s loop twice"
             events.append(Event("loop", (pose[0], pose[1]), len(path) - 1, f"period {period * dt:.1f} s"))
+        elif retraced is not None:
+            period = retraced.update(math.hypot(pose[0] - goal[0], pose[1] - goal[1]))
+            if period:
+                outcome = FAILED
+                reason = (f"loop: drove only over its own earlier poses for {period * dt:.1f} s, a whole "
+                          "period, no closer to T")
+                events.append(Event("loop", (pose[0], pose[1]), len(path) - 1, f"period {period * dt:.1f} s"))
     wall = time.perf_counter() - t0
 
     extra: dict[str, Any] = {
@@ -331,6 +385,6 @@ def run_vehicle(scene: Scene, spec: PlannerSpec, plan: Any, *, seed: int = 0, pa
         raise BugnavError(f"dt must be a positive number of seconds, got {dt}")
     result = simulate(scene, plan, name=spec.name, drive=drive, dt=dt, lidar=lspec, time_limit=time_limit,
                       goal_radius=goal_radius, record_poses=record_poses, record_scans=record_scans,
-                      heading=heading, params=params, world=world)
+                      heading=heading, params=params, world=world, retrace=not spec.complete)
     result.extra["seed"] = int(seed)
     return result
