@@ -147,11 +147,14 @@ def test_to_and_fro_that_gets_closer_to_t_or_goes_once_is_no_retrace():
 
 def test_the_retrace_rule_ends_the_heuristic_planners_timeouts_of_the_survey():
     """VFH in concave_pocket ran to the time limit on LIDAR seed 4 (145 m, 332 s), to and fro in the
-    slot between the blocks; it now ends ``failed`` ("loop") there, long before the limit. The
-    complete planners never get the rule (they have their own)."""
+    slot between the blocks; it now ends ``failed`` ("loop") there, long before the limit. Only the
+    planners that declare ``retrace_rule`` get the rule: VFH, VFH+, VFH*."""
     r = bugnav.run("concave_pocket", "vfh", seed=4)
     assert r.outcome == "failed" and r.reason.startswith("loop: drove only over its own earlier poses")
     assert r.extra["sim_time"] < 0.5 * r.extra["time_limit"]
+    with_rule = {s.name for s in bugnav.planners() if s.robot == "vehicle"
+                 and getattr(s.factory(), "retrace_rule", False)}
+    assert with_rule == {"vfh", "vfh+", "vfhstar"}
 
 
 def test_a_circle_driven_round_ends_as_a_loop_within_two_periods():

@@ -7,8 +7,8 @@ Each control step (period ``dt``):
    stop ``failed`` ("stalled") if the robot has stayed within ``stall_distance`` of one point for
    ``stall_time`` seconds (a heuristic planner stuck in place; a complete planner never is);
    stop ``failed`` ("loop") when the robot has driven the same closed loop twice over (see
-   :class:`LoopWatch`): it would only go on round it until the time limit; or, for a heuristic
-   planner, when it has driven only over its own earlier poses for a whole period, no closer to T
+   :class:`LoopWatch`): it would only go on round it until the time limit; or, for VFH, VFH+ and
+   VFH*, when it has driven only over its own earlier poses for a whole period, no closer to T
    (:class:`RetraceWatch`: to and fro along a wall, turning at a different place each time);
 2. the LIDAR scans from the true pose; the planner receives a
    :class:`~bugnav.sensing.observation.SensorData` (odometry pose, scan, goal) and returns a
@@ -165,8 +165,9 @@ class RetraceWatch:
     direction - the robot drove at least ``min_lap`` metres in it, and its least distance to T has not
     fallen by more than ``progress`` since step i - k. The first pass over new ground has no matches,
     so the rule fires at the earliest at the end of the second pass: within two periods of the loop.
-    A complete planner has its own loop and repeat rules and proofs; the run loop applies this one to
-    the heuristic planners only.
+    The complete Bugs have their own loop and repeat rules and proofs, and M-Bug its repeated-decision
+    rule (its decisions also depend on the gaps it found closed); ``run_vehicle`` applies this one to
+    the planners that declare ``retrace_rule`` (VFH, VFH+, VFH*).
     """
 
     def __init__(self, loops: LoopWatch, share: float = 0.9, progress: float = 0.05):
@@ -206,7 +207,8 @@ def simulate(scene: Scene, planner: Any, *, name: str, drive: DiffDrive | None =
     record_scans : keep every scan the planner received in ``extra["scans"]`` as (beam angles in the
         robot frame, ranges) pairs, with ``extra["scan_index"]`` the path point each was taken at
     world : a prepared World of ``scene`` (built if not given).
-    retrace : apply :class:`RetraceWatch` (the run loop turns it off for the complete planners)
+    retrace : apply :class:`RetraceWatch` (``run_vehicle``: for the planners whose ``retrace_rule`` is
+        true - VFH, VFH+, VFH*)
     """
     drive = drive or DiffDrive()
     if not (dt > 0 and math.isfinite(dt)):
@@ -385,6 +387,7 @@ def run_vehicle(scene: Scene, spec: PlannerSpec, plan: Any, *, seed: int = 0, pa
         raise BugnavError(f"dt must be a positive number of seconds, got {dt}")
     result = simulate(scene, plan, name=spec.name, drive=drive, dt=dt, lidar=lspec, time_limit=time_limit,
                       goal_radius=goal_radius, record_poses=record_poses, record_scans=record_scans,
-                      heading=heading, params=params, world=world, retrace=not spec.complete)
+                      heading=heading, params=params, world=world,
+                      retrace=bool(getattr(plan, "retrace_rule", False)))
     result.extra["seed"] = int(seed)
     return result

@@ -48,6 +48,12 @@ def sector_distance(a: float, b: float, n: int) -> float:
 class HistogramPlanner(VehiclePlanner):
     """Histogram construction and speed law shared by VFH and VFH+."""
 
+    #: the run loop's retrace watch applies (:class:`bugnav.sim.vehicle.RetraceWatch`): the decisions
+    #: depend on the pose, the scan and the last steps' choices only, so driving a whole period over
+    #: its own earlier poses without getting closer to T repeats them (M-Bug keeps memory - gaps found
+    #: closed - and has its own repeated-decision rule; the complete Bugs have theirs)
+    retrace_rule = True
+
     def __init__(self, sector_deg: float, window: float, s_max: int, h_m: float, lookahead: float,
                  k_turn: float, stuck_time: float, guard: bool):
         super().__init__(lookahead=lookahead, clearance=0.15, guard=guard)
