@@ -48,3 +48,16 @@ def test_distbug_reverses_at_an_earlier_hit_point_and_reaches_the_spiral_centre(
 def test_distbug_without_rule_r_never_reverses():
     r = run("spiral", planner="distbug-vehicle", direction="right", seed=0, reverse=False, time_limit=120)
     assert not [e for e in r.events if e.kind == "reverse"] and r.outcome == "timeout"
+
+
+def test_distbug_has_no_repeat_rule_and_reaches_where_it_would_have_ended():
+    """DistBug's state at a hit also holds its earlier hit and leave points (rule (r)): a hit at an
+    earlier one's place can lead elsewhere. With the vehicle Bugs' repeated-decision rule it ended
+    ``vehicle-convex-s0-018`` "loop" (H_3 at H_1); without it, it reaches T."""
+    from bugnav.planners.vehicle.distbug import DistBugVehicle
+    from bugnav.planners.vehicle.following import FollowingBug
+    from bugnav.scenes.vehicle_families import family
+
+    assert FollowingBug.repeat_rule and not DistBugVehicle.repeat_rule
+    r = run(family("convex", 0, 19)[18], planner="distbug-vehicle", seed=18)
+    assert r.outcome == "reached", r.reason

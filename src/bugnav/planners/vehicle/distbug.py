@@ -23,6 +23,9 @@ class DistBugVehicle(FollowingBug):
     """
 
     name = "distbug-vehicle"
+    #: its state at a hit also holds the earlier hit and leave points (rule (r)): a hit at an earlier
+    #: one's place may lead elsewhere (two such runs reached T in the family sweep), so no RepeatWatch
+    repeat_rule = False
 
     def __init__(self, direction: str = "left", lookahead: float = 0.5, clearance: float = 0.15,
                  revisit_tol: float = 0.25, step: float = 0.5, reverse: bool = True, guard: bool = True):

@@ -292,6 +292,11 @@ def new_watch(planner: VehiclePlanner) -> GapWatch:
 class FollowingBug(VehiclePlanner):
     """Motion to goal and wall following with a hit point H_i; the leave rule is the subclass's."""
 
+    #: end the run when a hit repeats without progress (:class:`RepeatWatch`) - sound only when the
+    #: planner's state at a hit is (position, side, progress); DistBug's also holds its earlier hit and
+    #: leave points (rule (r)), so it turns the rule off
+    repeat_rule = True
+
     def __init__(self, direction: str = "left", lookahead: float = 0.5, clearance: float = 0.15,
                  revisit_tol: float = 0.25, guard: bool = True):
         super().__init__(lookahead=lookahead, clearance=clearance, guard=guard)
@@ -396,7 +401,7 @@ class FollowingBug(VehiclePlanner):
         if self._blocked_ahead(sc, obs, moving):
             self._hit(x, obs)
             events.append(("hit", x, ""))
-            rep = self.repeats.hit(x, self.side)
+            rep = self.repeats.hit(x, self.side) if self.repeat_rule else None
             if rep is not None:
                 return repeat_end(self, x, events, rep)
             return self._follow(obs, sc, events)
