@@ -83,8 +83,8 @@ def test_a_300_s_vehicle_run_is_under_2_mb():
     """The page stores the path, headings, times and a budget of LIDAR scans, not frames."""
     from bugnav import run as run_vehicle  # the one entry point drives the vehicle planners too
 
-    sc = load_builtin("spiral")  # DistBug on the vehicle makes progress there for over 300 s
-    r = run_vehicle(sc, "distbug-vehicle", direction="right", time_limit=300, record_poses=True,
+    sc = load_builtin("spiral")  # Bug2 (right) on the vehicle needs about 700 s there (518 m)
+    r = run_vehicle(sc, "bug2-vehicle", direction="right", time_limit=300, record_poses=True,
                     record_scans=True)
     assert r.extra["sim_time"] >= 299.9 and len(r.path) > 2900
     text = bugnav.viz.html([r], sc)
