@@ -24,7 +24,7 @@ from concurrent.futures import ProcessPoolExecutor
 sys.path.insert(0, os.path.dirname(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 
-from common import data_dir, median_time, occupancy_grid, polygon_field, rectangle_field, table  # noqa: E402
+from common import data_dir, median_time, occupancy_grid, polygon_field, positive_int, rectangle_field, table  # noqa: E402
 from peers import have_rtb, rtb_bug2  # noqa: E402
 
 import bugnav  # noqa: E402
@@ -177,10 +177,13 @@ def field_rows() -> list[list]:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeat", type=int, default=7, help="timed runs per cell (median reported)")
+    ap.add_argument("--repeat", type=positive_int, default=7, help="timed runs per cell (median reported)")
     ap.add_argument("--only", default="rtb,edges,maps,fields,sweep", help="comma-separated sections")
     args = ap.parse_args()
     only = set(args.only.split(","))
+    sections = {"rtb", "edges", "maps", "fields", "sweep"}
+    if not only <= sections:
+        ap.error(f"--only: unknown section {sorted(only - sections)[0]!r}; choose from {', '.join(sorted(sections))}")
     if "rtb" in only:
         print(f"Bug2, 1000 x 1000 world, random rectangles; medians of {args.repeat} interleaved runs (ms)"
               + ("" if have_rtb() else " - RTB not installed: pip install -e '.[bench]'") + ":")

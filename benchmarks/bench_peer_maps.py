@@ -27,7 +27,7 @@ import textwrap
 import time
 
 sys.path.insert(0, os.path.dirname(__file__))
-from common import data_dir  # noqa: E402
+from common import data_dir, positive_float  # noqa: E402
 
 _COMMON = textwrap.dedent("""
     import json, sys, time
@@ -115,7 +115,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--maps", nargs="+", default=["16room_000.map"], help="MovingAI map file names")
     ap.add_argument("--queries", type=int, default=21, help="scenarios read; the longest is asked")
-    ap.add_argument("--timeout", type=float, default=500.0,
+    ap.add_argument("--timeout", type=positive_float, default=500.0,
                     help="CPU-time limit per side, s (CPU, not wall clock: the machine may be shared)")
     args = ap.parse_args()
     try:

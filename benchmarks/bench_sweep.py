@@ -42,7 +42,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, os.path.dirname(__file__))
-from common import table  # noqa: E402
+from common import positive_int, table  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 SRC = HERE.parent / "src"
@@ -228,8 +228,8 @@ def load() -> str:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--count", type=int, default=200, help="random_convex scenes (default 200)")
-    ap.add_argument("--repeat", type=int, default=3, help="measured sweeps per configuration (default 3)")
+    ap.add_argument("--count", type=positive_int, default=200, help="random_convex scenes (default 200)")
+    ap.add_argument("--repeat", type=positive_int, default=3, help="measured sweeps per configuration (default 3)")
     ap.add_argument("--compare", type=Path, help="another checkout's src/ folder, measured interleaved")
     ap.add_argument("--profile", action="store_true", help="print a cProfile of one -j 1 sweep and stop")
     ap.add_argument("--phases", type=int, metavar="SCENES",

@@ -35,6 +35,7 @@ sys.path.insert(0, os.path.dirname(__file__))
 from common import parallel_counts, table  # noqa: E402
 
 import bugnav  # noqa: E402
+from bugnav.planners.registry import default_registry  # noqa: E402
 from bugnav.scenes.vehicle_families import FAMILIES  # noqa: E402
 
 VEHICLE_PLANNERS = ("mbug", "tangentbug-vehicle", "bug2-vehicle", "distbug-vehicle", "vfh", "vfh+")
@@ -103,17 +104,28 @@ def _scene(kind: str, seed: int, i: int):
 
 
 def main(argv: list[str] | None = None) -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--count", type=int, default=300)
-    ap.add_argument("--planners", default="mbug")
-    ap.add_argument("--families", default=",".join(FAMILIES))
-    ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--show", type=int, default=5, help="failing scenes listed per family and planner")
-    ap.add_argument("--copy", default="none", choices=sorted(COPIES), help="run mirrored or turned copies")
+    ap = argparse.ArgumentParser(description=" ".join(__doc__.split("\n\n")[0].split()))
+    ap.add_argument("--count", type=int, default=300, help="scenes per family (default 300)")
+    ap.add_argument("--planners", default="mbug",
+                    help="comma-separated vehicle planners (default mbug; e.g. " + ",".join(VEHICLE_PLANNERS) + ")")
+    ap.add_argument("--families", default=",".join(FAMILIES),
+                    help="comma-separated families (default all: " + ",".join(FAMILIES) + ")")
+    ap.add_argument("--seed", type=int, default=0, help="the families' generator seed (default 0)")
+    ap.add_argument("--workers", type=int, default=2, help="worker processes (default 2)")
+    ap.add_argument("--show", type=int, default=5, help="failing scenes listed per family and planner (default 5)")
+    ap.add_argument("--copy", default="none", choices=sorted(COPIES),
+                    help="run mirrored or turned copies (default none)")
     a = ap.parse_args(argv)
     planners = tuple(p for p in a.planners.split(",") if p)
     kinds = [k for k in a.families.split(",") if k]
+    known = set(default_registry().names(robot="vehicle"))
+    bad = [p for p in planners if p not in known]
+    if a.count < 1 or a.workers < 1 or a.show < 0 or a.seed < 0:
+        ap.error("--count and --workers must be >= 1, --show and --seed >= 0")
+    if not planners or bad:
+        ap.error(f"--planners: unknown planner {bad[0]!r}" if bad else "--planners: none given")
+    if not kinds or any(k not in FAMILIES for k in kinds):
+        ap.error(f"--families: choose from {', '.join(FAMILIES)}")
     jobs = [(k, a.seed, i, planners, a.copy) for k in kinds for i in range(a.count)]
     parts = max(1, 4 * a.workers)
     total, notes, wall = parallel_counts(_check, jobs, parts, a.workers)

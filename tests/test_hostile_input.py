@@ -674,3 +674,28 @@ def test_a_lone_surrogate_in_a_name_is_refused_not_crashing_every_later_write(tm
     r = run_cli("bench", str(p), "-p", "bug2", "-j", "1", "--no-progress", "-o", str(tmp_path / "r.jsonl"))
     assert r.returncode == 0, r.stderr  # the sweep goes on: the file's runs are `invalid scene`
     assert "invalid scene" in (tmp_path / "r.jsonl").read_text() and "U+D800" in (tmp_path / "r.jsonl").read_text()
+
+
+# --- the benchmark scripts' arguments ---
+BENCH = Path(__file__).resolve().parents[1] / "benchmarks"  # scripts: usage errors (exit 2), no traceback
+
+CASES = [
+    ("bench_core.py", ["--repeat", "0"], "--repeat"),
+    ("bench_core.py", ["--only", "nosuch"], "--only"),
+    ("bench_sweep.py", ["--count", "0"], "--count"),
+    ("bench_cold.py", ["--processes", "0"], "--processes"),
+    ("bench_peer_maps.py", ["--timeout", "-1"], "--timeout"),
+    ("bench_maps.py", ["--repeat", "-3"], "--repeat"),
+    ("check_vehicle_families.py", ["--count", "0"], "--count"),
+    ("check_vehicle_families.py", ["--planners", "bug9"], "--planners"),
+    ("check_vehicle_families.py", ["--families", "gapp"], "--families"),
+]
+
+
+@pytest.mark.parametrize("script,args,option", CASES, ids=[f"{c[0]} {' '.join(c[1])}" for c in CASES])
+def test_a_bad_argument_is_a_usage_error_naming_the_option(script, args, option):
+    p = subprocess.run([sys.executable, str(BENCH / script), *args], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 2, (p.stdout, p.stderr)
+    assert "Traceback" not in p.stderr and p.stdout == ""
+    last = p.stderr.strip().splitlines()[-1]
+    assert last.startswith(f"{script}: error:") and option in last, last
