@@ -37,3 +37,19 @@ def test_bug2_keeps_to_the_block_it_hit_in_environment_1():
             assert r.outcome == "reached", (scene.name, seed, r.reason)
             assert r.path_length < 40.0, (scene.name, seed, r.path_length)
             assert len(r.hit_points) >= 2  # it left the first block on the M-line and hit the next
+
+
+def test_bug2_does_not_claim_unreachable_after_a_lap_round_the_wrong_obstacle():
+    """vehicle-convex-s0-067 (the disk reaches T): Bug2 (left) leaves between two blocks, meets the
+    other at once, and its tracker follows the block it had just left, back to H_i. That lap goes
+    round an obstacle from outside without enclosing T, so it proves nothing: the run ends `failed`
+    ("loop"), never `unreachable` (it said `unreachable` before the lap check)."""
+    import numpy as np
+
+    from bugnav.scenes.vehicle_families import disk_reaches, draw
+
+    sc = draw("convex", np.random.default_rng([0, 67]), "vehicle-convex-s0-067")
+    assert disk_reaches(sc, 0.25)
+    for d in ("left", "right"):
+        r = run(sc, "bug2-vehicle", seed=67, direction=d)
+        assert r.outcome != "unreachable", (d, r.reason)

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from bugnav.planners.vehicle.following import LoopCheck, RepeatWatch, throat_normal
+from bugnav.planners.vehicle.following import LoopCheck, RepeatWatch, lap_consistent, throat_normal
 
 
 def test_loop_check_ignores_the_opposite_wall_of_a_corridor():
@@ -90,3 +90,51 @@ def test_repeat_watch_ends_only_decisions_that_repeat_without_progress():
     assert w.hit((0.0, 0.1), -1) is None  # progress since H_1: no loop proved
     w.update((0.0, 0.0), T, 50.0)
     assert w.hit((0.05, 0.0), -1) is not None  # but none since H_2: a repeat of H_2
+
+
+def _square_lap(cx, cy, h, clockwise, n=40):
+    """A closed lap of n points round the square of half-side h about (cx, cy)."""
+    corners = [(cx - h, cy - h), (cx + h, cy - h), (cx + h, cy + h), (cx - h, cy + h)]
+    if clockwise:
+        corners = corners[::-1]
+    pts = []
+    for k in range(4):
+        (x0, y0), (x1, y1) = corners[k], corners[(k + 1) % 4]
+        pts += [(x0 + (x1 - x0) * t / 10, y0 + (y1 - y0) * t / 10) for t in range(10)]
+    return pts[:n]
+
+
+def _transform(pts, angle, scale, dx, dy, mirror):
+    c, s = math.cos(angle), math.sin(angle)
+    out = []
+    for x, y in pts:
+        if mirror:
+            x = -x
+        out.append((scale * (c * x - s * y) + dx, scale * (s * x + c * y) + dy))
+    return out
+
+
+def test_a_lap_agrees_with_unreachable_only_when_it_blocks_the_way():
+    """Wall on the right (side -1): a clockwise lap went round an obstacle's outside - T must be inside
+    it (T walled in); a counter-clockwise lap went round a room's inside - T must be outside it. The
+    mirror image swaps the turn and the side. Checked on turned, scaled, shifted and mirrored copies."""
+    for angle, scale, dx, dy in [(0.0, 1.0, 0.0, 0.0), (0.7, 3.0, 5.0, -2.0), (2.9, 0.01, -7.0, 9.0)]:
+        for mirror in (False, True):
+            side = 1 if mirror else -1  # a mirror image walks with the wall on the other side
+            for clockwise, t_inside, ok in [(True, True, True), (True, False, False),
+                                            (False, False, True), (False, True, False)]:
+                lap = _transform(_square_lap(0.0, 0.0, 1.0, clockwise), angle, scale, dx, dy, mirror)
+                t = _transform([(0.3, -0.2) if t_inside else (3.0, 0.4)], angle, scale, dx, dy, mirror)[0]
+                assert lap_consistent(lap, side, t) is ok, (angle, mirror, clockwise, t_inside)
+
+
+def test_a_lap_too_short_to_tell_does_not_block_the_verdict():
+    assert lap_consistent([(0.0, 0.0), (1.0, 0.0)], -1, (5.0, 5.0))
+    assert lap_consistent([(0.0, 0.0), (1.0, 0.0), (2.0, 0.0)], -1, (5.0, 5.0))  # no area
+
+
+def test_loop_check_keeps_the_lap_it_watches():
+    lc = LoopCheck((0.0, 0.0), 0.25)
+    for k in range(5):
+        lc.update((0.1 * k, 0.0, 0.0))
+    assert lc.trace == [(0.0, 0.0)] + [(0.1 * k, 0.0) for k in range(5)]

@@ -17,7 +17,7 @@ from bugnav.robots.vehicle.kinematics import wrap_angle
 from bugnav.sensing.observation import SensorData
 from bugnav.types import FAILED, UNREACHABLE, Point
 
-__all__ = ["LoopCheck", "WallTrack", "RepeatWatch", "FollowingBug", "lap_end", "repeat_end"]
+__all__ = ["LoopCheck", "WallTrack", "RepeatWatch", "FollowingBug", "lap_consistent", "lap_end", "repeat_end"]
 
 
 #: heading within this of the bearing to T: the robot heads toward T (10 degrees), rad
@@ -46,8 +46,10 @@ class LoopCheck:
         self.away = False
         self.heading: float | None = None
         self.wall: Point | None = None
+        self.trace: list[Point] = [p]  # the lap's positions (odometry), for lap_consistent
 
     def update(self, pose, wall: Point | None = None) -> bool:
+        self.trace.append((pose[0], pose[1]))
         d = math.hypot(pose[0] - self.p[0], pose[1] - self.p[1])
         if self.wall is None and wall is not None and not self.away:
             self.wall = wall
@@ -263,14 +265,49 @@ def repeat_end(planner: VehiclePlanner, x: Point, events: list, why: str) -> Dec
                     reason=f"loop: {planner.name}: {why}")
 
 
-def lap_end(planner: VehiclePlanner, x: Point, mode: str, why: str) -> Decision:
+def lap_consistent(trace: list[Point], side: int, goal: Point) -> bool:
+    """Does a closed lap (the robot's own positions, from H_i round to H_i) agree with "T is
+    unreachable"? A lap with the wall on ``side`` (-1 right, +1 left) that turns the way that puts the
+    wall inside it (signed area of the sign of ``side``) went round an obstacle from outside: the
+    obstacle blocks T from S only if the lap encloses T. A lap turning the other way went round the
+    inside of a boundary (a room): it blocks T only if T is outside the lap. A lap that does neither
+    followed some other boundary than the one that blocks the way (e.g. a neighbouring obstacle's,
+    taken over at a corner): the verdict would have no proof."""
+    n = len(trace)
+    if n < 3:
+        return True
+    area = 0.0
+    wind = 0
+    gx, gy = goal
+    for i in range(n):
+        x0, y0 = trace[i]
+        x1, y1 = trace[(i + 1) % n]
+        area += x0 * y1 - x1 * y0
+        if y0 <= gy < y1 or y1 <= gy < y0:  # the edge crosses T's horizontal line
+            cross = (x1 - x0) * (gy - y0) - (gx - x0) * (y1 - y0)
+            if cross != 0.0 and (cross > 0.0) == (y1 > y0):
+                wind += 1 if y1 > y0 else -1
+    if area == 0.0:
+        return True
+    outside_lap = (area > 0.0) == (side > 0)
+    return (wind != 0) if outside_lap else (wind == 0)
+
+
+def lap_end(planner: VehiclePlanner, x: Point, mode: str, why: str, goal: Point | None = None) -> Decision:
     """The end of a lap round the followed boundary: ``unreachable``, unless the lap passed a gap the
-    disk fits through (``planner.fit_seen`` > 0, its width): then the verdict would be wrong, and the
-    run ends ``failed`` with reason "loop"."""
+    disk fits through (``planner.fit_seen`` > 0, its width), or the lap does not agree with the verdict
+    (:func:`lap_consistent`, given ``goal``): then the verdict would be wrong or unproven, and the run
+    ends ``failed`` with reason "loop"."""
     if planner.fit_seen > 0.0:
         return Decision(0.0, 0.0, status=FAILED, events=(("loop", x, ""),), mode=mode,
                         reason=f"loop: {planner.name}: {why}, past a {planner.fit_seen:.2f} m gap the disk fits "
                                "through but wall following does not drive (no proof that T is unreachable)")
+    loop = getattr(planner, "loop", None)
+    if goal is not None and loop is not None and not lap_consistent(loop.trace, planner.side, goal):
+        return Decision(0.0, 0.0, status=FAILED, events=(("loop", x, ""),), mode=mode,
+                        reason=f"loop: {planner.name}: {why}, but the lap neither encloses T from outside an "
+                               "obstacle nor leaves it outside a room (it followed another boundary than the "
+                               "one in the way: no proof that T is unreachable)")
     return Decision(0.0, 0.0, status=UNREACHABLE, events=(("unreachable", x, ""),), mode=mode,
                     reason=f"{planner.name}: {why}")
 
@@ -377,7 +414,7 @@ class FollowingBug(VehiclePlanner):
                     return dec
             watch_gaps(self, sc)
             if self.loop.update(obs.pose, self.track.p):
-                return lap_end(self, x, self.state, "back at H_i without a leave point")
+                return lap_end(self, x, self.state, "back at H_i without a leave point", obs.goal)
             note = self._leave_rule(obs, sc, x)
             if note is None:
                 self.prev = x

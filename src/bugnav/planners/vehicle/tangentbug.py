@@ -192,7 +192,7 @@ class TangentBugVehicle(VehiclePlanner):
     def _boundary(self, obs: SensorData, sc: Scan, x: Point, events: list) -> Decision | None:
         watch_gaps(self, sc)
         if self.loop is not None and self.loop.update(obs.pose, self.track.p):
-            return lap_end(self, x, self.state, "followed the obstacle back to where following began")
+            return lap_end(self, x, self.state, "followed the obstacle back to where following began", obs.goal)
         v, w, i = self.track.command(obs, sc, self.side)
         at_wall = i >= 0 and math.hypot(sc.px[i] - x[0], sc.py[i] - x[1]) <= self.wf.d_ref + 0.15
         if self.loop is None and at_wall:
