@@ -158,6 +158,22 @@ def _segment_free(ax, ay, bx, by, verts, nxt, wedge, kind, gx0, gy0, cs, nx, ny,
     return True
 
 
+@njit(cache=True, inline="always")
+def _near_edge(i, px, py, verts, nxt, tol):
+    """Is p within tol of edge i (vertex i to vertex nxt[i])?"""
+    j = nxt[i]
+    x0 = verts[i, 0]
+    y0 = verts[i, 1]
+    ex = verts[j, 0] - x0
+    ey = verts[j, 1] - y0
+    ee = ex * ex + ey * ey
+    t = ((px - x0) * ex + (py - y0) * ey) / ee
+    t = min(1.0, max(0.0, t))
+    qx = x0 + t * ex - px
+    qy = y0 + t * ey - py
+    return qx * qx + qy * qy <= tol * tol
+
+
 @njit(cache=True)
 def _in_material(px, py, verts, nxt, tol):
     """True iff p lies strictly inside an obstacle (farther than tol from every edge).
@@ -167,22 +183,15 @@ def _in_material(px, py, verts, nxt, tol):
     """
     inside = False
     for i in range(verts.shape[0]):
+        if _near_edge(i, px, py, verts, nxt, tol):
+            return False  # on the boundary: touching, not inside
         j = nxt[i]
         x0 = verts[i, 0]
         y0 = verts[i, 1]
         x1 = verts[j, 0]
         y1 = verts[j, 1]
-        ex = x1 - x0
-        ey = y1 - y0
-        ee = ex * ex + ey * ey
-        t = ((px - x0) * ex + (py - y0) * ey) / ee
-        t = min(1.0, max(0.0, t))
-        qx = x0 + t * ex - px
-        qy = y0 + t * ey - py
-        if qx * qx + qy * qy <= tol * tol:
-            return False  # on the boundary: touching, not inside
         if (y0 > py) != (y1 > py):
-            xc = x0 + (py - y0) * ex / ey
+            xc = x0 + (py - y0) * (x1 - x0) / (y1 - y0)
             if xc > px:
                 inside = not inside
     return inside
@@ -200,18 +209,7 @@ def _in_material_grid(px, py, verts, nxt, gx0, gy0, cs, nx, ny, cstart, cedge, t
     row = min(int(math.floor((py - gy0) / cs)), ny - 1)
     k = row * nx + c0
     for q in range(cstart[k], cstart[k + 1]):
-        i = cedge[q]
-        j = nxt[i]
-        x0 = verts[i, 0]
-        y0 = verts[i, 1]
-        ex = verts[j, 0] - x0
-        ey = verts[j, 1] - y0
-        ee = ex * ex + ey * ey
-        t = ((px - x0) * ex + (py - y0) * ey) / ee
-        t = min(1.0, max(0.0, t))
-        qx = x0 + t * ex - px
-        qy = y0 + t * ey - py
-        if qx * qx + qy * qy <= tol * tol:
+        if _near_edge(cedge[q], px, py, verts, nxt, tol):
             return False  # on the boundary: touching, not inside
     inside = False
     for c in range(c0, nx):
