@@ -97,50 +97,55 @@ def _kernel(f):
     return numba.njit(cache=True, error_model="numpy")(f) if HAVE_KERNEL else f
 
 
-def _inline_kernel(f):
-    return numba.njit(cache=True, error_model="numpy", inline="always")(f) if HAVE_KERNEL else f
-
-
-@_inline_kernel
-def _edge_test(j, px, py, ux, uy, lo, hi, ang, tl, tang, gated, edges, edge_len, vert_out, vert_wedge,
-               best, best_j, best_s, vbest, vbest_j):
-    """Edge j against the motion p -> p + dist u, for :func:`_query` and :func:`_scan`: the best
-    crossing and the best vertex so far, updated (ties: the smallest distance, then the lowest edge).
+@_kernel
+def _edges_best(ids, k0, k1, direct, px, py, ux, uy, lo, hi, ang, tl, tang, gated, edges, edge_len, vert_out,
+                vert_wedge, best, best_j, best_s, vbest, vbest_j):
+    """Edges ``k0 .. k1 - 1`` (``direct``) or ``ids[k0:k1]`` against the motion p -> p + dist u, for
+    :func:`_query` (a grid cell's list) and :func:`_scan` (every edge): the best crossing and the best
+    vertex so far, updated (ties: the smallest distance, then the lowest edge).
 
     The crossing test is first_contact_all's (cr = -denom / ln > tang, lo < t = tn / denom < hi,
     tl < s = sn / denom * ln < ln - tl), its divisions made only where it can pass: with tang,
     tl >= 0 (``gated``) it needs cr > 0, t > 0 and s > 0, so denom < 0 (ln > 0), tn < 0 and
     sn < 0 - signs, which no rounding of the quotients can change. The floats compared are the
-    same, so the answer is the same bits."""
-    ax = edges[j, 0]
-    ay = edges[j, 1]
-    ex = edges[j, 2] - ax
-    ey = edges[j, 3] - ay
-    wx = ax - px
-    wy = ay - py
-    ln = edge_len[j]
-    denom = ux * ey - uy * ex
-    tn = wx * ey - wy * ex
-    sn = wx * uy - wy * ux
-    if not gated or (denom < 0.0 and tn < 0.0 and sn < 0.0):
-        cr = -denom / ln
-        if cr > tang:
-            t = tn / denom
-            if t > lo and t < hi:
-                s = sn / denom * ln
-                if s > tl and s < ln - tl:
-                    if t < best or (t == best and j < best_j):
-                        best = t
-                        best_j = j
-                        best_s = s
-    tv = wx * ux + wy * uy
-    off = abs(sn)
-    if off <= tl and tv > lo and tv < hi:
-        rho = (ang - vert_out[j]) % (2.0 * math.pi)
-        if rho > tang and rho < vert_wedge[j] - tang:
-            if tv < vbest or (tv == vbest and j < vbest_j):
-                vbest = tv
-                vbest_j = j
+    same, so the answer is the same bits. Both gates are taken as bits, with no branch between their
+    comparisons: most edges fail both, and a branch per sign mispredicts on half of them (the pass is
+    two to three times faster so). The test is written inline in this one loop: as a function called
+    per edge, even one numba inlines, it was three times slower."""
+    for k in range(k0, k1):
+        j = k if direct else ids[k]
+        ax = edges[j, 0]
+        ay = edges[j, 1]
+        ex = edges[j, 2] - ax
+        ey = edges[j, 3] - ay
+        wx = ax - px
+        wy = ay - py
+        denom = ux * ey - uy * ex
+        tn = wx * ey - wy * ex
+        sn = wx * uy - wy * ux
+        tv = wx * ux + wy * uy
+        cross = (denom < 0.0) & (tn < 0.0) & (sn < 0.0)
+        vert = (abs(sn) <= tl) & (tv > lo) & (tv < hi)
+        if not (cross | vert | (not gated)):
+            continue
+        if cross or not gated:
+            ln = edge_len[j]
+            cr = -denom / ln
+            if cr > tang:
+                t = tn / denom
+                if t > lo and t < hi:
+                    s = sn / denom * ln
+                    if s > tl and s < ln - tl:
+                        if t < best or (t == best and j < best_j):
+                            best = t
+                            best_j = j
+                            best_s = s
+        if vert:
+            rho = (ang - vert_out[j]) % (2.0 * math.pi)
+            if rho > tang and rho < vert_wedge[j] - tang:
+                if tv < vbest or (tv == vbest and j < vbest_j):
+                    vbest = tv
+                    vbest_j = j
     return best, best_j, best_s, vbest, vbest_j
 
 
@@ -166,10 +171,9 @@ def _query(px, py, qx, qy, dx, dy, dist, ang, tl, tang, edges, edge_len, vert_ou
         r0, r1 = slab_rows(px, py, qx, qy, c, gx0, gy0, cs, ny, 0.0)
         for r in range(r0, r1 + 1):
             cell = r * nx + c
-            for k in range(cstart[cell], cstart[cell + 1]):
-                best, best_j, best_s, vbest, vbest_j = _edge_test(
-                    cseg[k], px, py, ux, uy, lo, hi, ang, tl, tang, gated, edges, edge_len, vert_out, vert_wedge,
-                    best, best_j, best_s, vbest, vbest_j)
+            best, best_j, best_s, vbest, vbest_j = _edges_best(
+                cseg, cstart[cell], cstart[cell + 1], False, px, py, ux, uy, lo, hi, ang, tl, tang, gated, edges,
+                edge_len, vert_out, vert_wedge, best, best_j, best_s, vbest, vbest_j)
     # the vertex test of first_contact_all keeps vertices strictly before the best crossing
     if vbest_j >= 0 and vbest < best:
         return 2, vbest_j, vbest, 0.0
@@ -185,18 +189,9 @@ def _scan(px, py, qx, qy, dx, dy, dist, ang, tl, tang, edges, edge_len, vert_out
     gives it. What a world's first queries use, before its grid is worth building (:func:`scan`)."""
     ux = dx / dist
     uy = dy / dist
-    lo = tl
-    hi = dist - tl
-    best = math.inf
-    best_j = -1
-    best_s = 0.0
-    vbest = math.inf
-    vbest_j = -1
-    gated = tang >= 0.0 and tl >= 0.0
-    for j in range(edges.shape[0]):
-        best, best_j, best_s, vbest, vbest_j = _edge_test(
-            j, px, py, ux, uy, lo, hi, ang, tl, tang, gated, edges, edge_len, vert_out, vert_wedge,
-            best, best_j, best_s, vbest, vbest_j)
+    best, best_j, best_s, vbest, vbest_j = _edges_best(
+        np.empty(0, dtype=np.int64), 0, edges.shape[0], True, px, py, ux, uy, tl, dist - tl, ang, tl, tang,
+        tang >= 0.0 and tl >= 0.0, edges, edge_len, vert_out, vert_wedge, math.inf, -1, 0.0, math.inf, -1)
     if vbest_j >= 0 and vbest < best:
         return 2, vbest_j, vbest, 0.0
     if best_j >= 0:
