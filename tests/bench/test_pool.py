@@ -42,6 +42,8 @@ def test_the_pool_runs_every_task_once_in_other_processes_and_shuts_down(method)
         pool.shutdown()
     assert sorted(truths) == ["sc0", "sc1", "sc2"]
     assert sorted(r["key"] for r in records) == ["k0", "k1", "k2"]
+    assert all(type(r) is R.EncodedRecord for r in records)  # encoded by the workers
+    records = [r.full() for r in records]
     assert {r["path_length"] for r in records} == {10.0, 11.0, 12.0}  # the fake's greedy: D, no obstacle
     assert not pool.deaths
 

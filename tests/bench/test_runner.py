@@ -97,6 +97,22 @@ def test_same_scene_in_two_suites_is_computed_once(tmp_path):
     assert [by[s].planners["walker"].runs for s in "abc"] == [3, 2, 3]
 
 
+def test_copies_under_other_suites_are_the_same_lines_from_worker_processes(tmp_path):
+    # the workers encode their records (EncodedRecord); a copy for another suite is decoded from that
+    # line and relabelled: the file must be what one process writes, copies and NaN fields included
+    outs = {}
+    for jobs in (1, 2):
+        out = tmp_path / f"j{jobs}.jsonl"
+        st = run_sweep([fake_suite("a", n=3), fake_suite("b", n=2)], out, planners="walker,greedy", jobs=jobs,
+                       backend=FAKE_NAME)
+        assert (st.planned, st.computed, st.copied) == (10, 6, 4)
+        outs[jobs] = R.read_results(out).records
+    assert _strip(outs[1]) == _strip(outs[2])
+    copies = [r for r in outs[2] if r.get("copied_from")]
+    assert len(copies) == 4 and {r["suite"] for r in copies} == {"b"}
+    assert all(r["copied_from"][0] == "a" for r in copies)
+
+
 def test_invalid_scene_and_raising_planner_are_recorded_not_fatal(tmp_path):
     out = tmp_path / "r.jsonl"
     suite = fake_suite(n=3, **{"0": {"invalid": True}, "1": {"explode": True}})
@@ -131,7 +147,8 @@ def _small_real_suite():
 
 
 def _strip(records):
-    return sorted(({k: v for k, v in r.items() if k not in TIMING} for r in records), key=lambda r: r["key"])
+    return sorted(({k: v for k, v in r.items() if k not in TIMING} for r in records),
+                  key=lambda r: (r["key"], str(r.get("suite")), str(r.get("scene")), str(r.get("label"))))
 
 
 def test_real_planners_local_processes_match_inline(tmp_path):

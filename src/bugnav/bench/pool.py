@@ -203,6 +203,7 @@ def worker_main(conn: Any, lifeline: Any, parent_pid: int, backend_name: str, ke
     status = _Status(status_mem)
     from bugnav.bench.backend import load_backend
     from bugnav.bench.jobs import _error_text, decided_runs, iter_runs, job_keys
+    from bugnav.bench.results import EncodedRecord
     from bugnav.bench.sources import SceneLoader
 
     def send(msg: Any) -> None:
@@ -262,7 +263,7 @@ def worker_main(conn: Any, lifeline: Any, parent_pid: int, backend_name: str, ke
                 status.set(tid, ji, RUN, ri + 1)
                 if not buf and t_buf != -math.inf:
                     t_buf = time.monotonic()
-                buf.append((ji, rec))
+                buf.append((ji, EncodedRecord.of(rec)))  # encoded here, on the worker's core
                 if time.monotonic() - t_buf >= BATCH_SECONDS:
                     flush(tid)
                     t_buf = 0.0
@@ -423,7 +424,9 @@ class WorkerPool:
     when a worker has loaded a job's scene whose runs have no keys yet (the indices of the runs left
     to do; default: all), ``on_truth(job, info)`` once per scene whose ground truth is done and
     ``on_record(record)`` once per run (a synthesized ``failed`` record when the run killed its worker
-    ``max_attempts`` times), in the calling thread; ``on_idle()`` is called about every ``tick``
+    ``max_attempts`` times), in the calling thread - a run's record as a
+    :class:`~bugnav.bench.results.EncodedRecord` (the fields the sweep reads, and the whole record
+    encoded by the worker: ``record.full()``); ``on_idle()`` is called about every ``tick``
     seconds while waiting. It returns when every task is done.
 
     ``start_method``: ``fork``, ``forkserver`` or ``spawn`` (default :data:`START_METHOD`).

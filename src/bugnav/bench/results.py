@@ -121,6 +121,40 @@ def scene_json(scene: Any, obstacles_text: str | None = None) -> str:
             f'"start":{canonical_json(list(scene.start))}}}')
 
 
+def encode_record(rec: Mapping[str, Any]) -> str:
+    """A record's line in a results file (without the newline): :func:`jsonable`, then compact JSON."""
+    return json.dumps(jsonable(rec), ensure_ascii=False, allow_nan=False, separators=(",", ":"))
+
+
+#: the fields of a record a sweep's parent reads (counting, progress, copies under other names)
+ENCODED_FIELDS = ("key", "outcome", "error", "suite", "scene", "label")
+
+
+class EncodedRecord(dict):
+    """A record as a sweep's worker sends it to the parent: the fields the parent reads
+    (:data:`ENCODED_FIELDS`) and, in ``line``, the whole record already encoded
+    (:func:`encode_record`), so the parent writes it as it is instead of converting every record
+    itself while the workers wait for the cores. :meth:`full` decodes the whole record (for a copy
+    under another suite or scene: the same line as the record itself would give, since decoding
+    and encoding again changes nothing)."""
+
+    __slots__ = ("line",)
+
+    def __init__(self, fields: Mapping[str, Any], line: str):
+        super().__init__(fields)
+        self.line = line
+
+    @staticmethod
+    def of(rec: Mapping[str, Any]) -> EncodedRecord:
+        return EncodedRecord({k: rec[k] for k in ENCODED_FIELDS if k in rec}, encode_record(rec))
+
+    def full(self) -> dict[str, Any]:
+        return json.loads(self.line)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (EncodedRecord, (dict(self), self.line))
+
+
 def jsonable(obj: Any) -> Any:
     """``obj`` as JSON-ready data for a record: like the canonical form but ints stay ints."""
     t = type(obj)  # the exact built-in types first (a sweep converts every record): the same answers
@@ -581,8 +615,7 @@ class ResultsWriter:
         n = 0
         buf = bytearray()
         for r in records:
-            text = json.dumps(jsonable(r), ensure_ascii=False, allow_nan=False, separators=(",", ":"))
-            buf += text.encode("utf-8") + b"\n"
+            buf += (r.line if type(r) is EncodedRecord else encode_record(r)).encode("utf-8") + b"\n"
             n += 1
         if n:
             with signals_held():

@@ -44,6 +44,7 @@ from bugnav.bench.jobs import (  # noqa: F401  (re-exported: what a sweep is mad
     run_scene_job,
 )
 from bugnav.bench.results import (
+    EncodedRecord,
     ResultsError,
     ResultsWriteError,
     ResultsWriter,
@@ -672,7 +673,7 @@ def _run_on_executor(runner: _Runner, chunks: list[list[SceneJob]], backend: str
 
 def _relabel(rec: Mapping[str, Any], r: PlannedRun) -> dict[str, Any]:
     """A copy of a record for the same computation listed under another suite or scene name."""
-    d = dict(rec)
+    d = rec.full() if isinstance(rec, EncodedRecord) else dict(rec)
     d.update(suite=r.suite, scene=r.scene, group=r.group, scene_index=r.scene_index, label=r.label,
              copied_from=[rec.get("suite"), rec.get("scene")])
     return d
