@@ -13,6 +13,11 @@ imports and worker start-up as a user's does; each runs a warm-up sweep first (n
 filled), then the measured ones. Columns:
 
 * runs/s: runs computed / wall time of ``run_sweep`` (suite resolution included), median of the repeats;
+* machine: in each round, after the sweeps, ``bench_cores.py``'s pure-Python loop in one process and
+  then in two at once - the throughput two processes get from this machine's two cores in the same
+  minutes (1.00x-2.00x; a host that runs other guests gives less), and "-j 2 / -j 1 of the machine's"
+  the sweep's ratio over that one, round by round (what the sweep loses to its own serial parts and
+  bookkeeping, with the machine's own loss divided out);
 * runs per CPU s: -j 1, the process's CPU time; -j 2, the CPU time of every process of the sweep (the
   parent, the workers and - where one is used, not on Linux since the workers are forks of the sweep -
   the forkserver, read from ``/proc`` before the workers stop); "if CPU-bound" is 2 x CPU(-j 1) /
@@ -42,6 +47,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, os.path.dirname(__file__))
+from bench_cores import together  # noqa: E402
 from common import positive_int, table  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
@@ -287,17 +293,22 @@ def main() -> None:
         sweep(src, "gen:random_convex:seed=1:count=3", 2)
     got: dict[tuple[str, int], list[dict]] = {}
     firsts: dict[tuple[str, int], list[float]] = {}
+    machine: list[float] = []  # two CPU loops' throughput over one loop's, one per round
     for _ in range(a.repeat):
         for name, src in codes:  # interleaved
             for jobs in (1, 2):
                 got.setdefault((name, jobs), []).append(sweep(src, spec, jobs))
                 firsts.setdefault((name, jobs), []).append(cli_first_line(src, spec, jobs))
+        w1, _cpu = together(1, 1e7)
+        w2, _cpu = together(2, 1e7)
+        machine.append(2 * w1 / w2)
     rows = []
     for name, _src in codes:
         r1 = [g["runs"] / g["elapsed"] for g in got[(name, 1)]]
         r2 = [g["runs"] / g["elapsed"] for g in got[(name, 2)]]
         cpu1 = [g["runs"] / g["cpu"] for g in got[(name, 1)]]
         ratio = statistics.median(b / a_ for a_, b in zip(r1, r2, strict=True))
+        of_machine = statistics.median(b / a_ / m for a_, b, m in zip(r1, r2, machine, strict=True))
         g1 = got[(name, 1)]
         runs = g1[0]["runs"]
         def per(key: str, g1: list[dict] = g1, runs: int = runs) -> float:
@@ -310,6 +321,8 @@ def main() -> None:
         rows.append([name, runs, f"{statistics.median(r1):.0f} ({min(r1):.0f}-{max(r1):.0f})",
                      f"{statistics.median(cpu1):.0f}",
                      f"{statistics.median(r2):.0f} ({min(r2):.0f}-{max(r2):.0f})", f"{ratio:.2f}x",
+                     f"{statistics.median(machine):.2f}x ({min(machine):.2f}-{max(machine):.2f})",
+                     f"{of_machine:.0%}",
                      f"{statistics.median(runs / c for c in cpu2):.0f}", f"{bound:.2f}x",
                      f"{statistics.median(g['cpu'] for g in g1):.2f} / {statistics.median(cpu2):.2f} "
                      f"({statistics.median(g['cpu'] for g in g2):.2f})",
@@ -321,6 +334,7 @@ def main() -> None:
                      f"{total - per('planner') - per('truth'):.2f}"])
     print(f"\n{spec} x 9 point planners; median (min-max) of {a.repeat} sweeps per column, interleaved")
     print(table(["code", "runs", "-j 1 runs/s", "-j 1 runs per CPU s", "-j 2 runs/s", "-j 2 / -j 1",
+                 "machine: 2 CPU loops / 1", "-j 2 / -j 1 of the machine's",
                  "-j 2 runs per CPU s (all processes)", "-j 2 / -j 1 if CPU-bound", "CPU s -j 1 / -j 2 (parent)",
                  "first result -j 1 wall / CPU / -j 2 wall (API)", "first line (bugnav bench)",
                  "ms per run -j 1 = planner + truth + rest"], rows))
