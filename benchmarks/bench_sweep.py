@@ -18,6 +18,8 @@ filled), then the measured ones. Columns:
   minutes (1.00x-2.00x; a host that runs other guests gives less), and "-j 2 / -j 1 of the machine's"
   the sweep's ratio over that one, round by round (what the sweep loses to its own serial parts and
   bookkeeping, with the machine's own loss divided out);
+* after the first result: the ratio of the runs/s from each sweep's first finished run to its end
+  (the start-up left out: what a long sweep approaches; the "-j 2 / -j 1" column is the target's);
 * runs per CPU s: -j 1, the process's CPU time; -j 2, the CPU time of every process of the sweep (the
   parent, the workers and - where one is used, not on Linux since the workers are forks of the sweep -
   the forkserver, read from ``/proc`` before the workers stop); "if CPU-bound" is 2 x CPU(-j 1) /
@@ -309,6 +311,10 @@ def main() -> None:
         cpu1 = [g["runs"] / g["cpu"] for g in got[(name, 1)]]
         ratio = statistics.median(b / a_ for a_, b in zip(r1, r2, strict=True))
         of_machine = statistics.median(b / a_ / m for a_, b, m in zip(r1, r2, machine, strict=True))
+        # from each sweep's first result to its end: the pool's throughput without the start-up
+        s1 = [(g["runs"] - 1) / (g["elapsed"] - g["first"]) for g in got[(name, 1)]]
+        s2 = [(g["runs"] - 1) / (g["elapsed"] - g["first"]) for g in got[(name, 2)]]
+        steady = statistics.median(b / a_ for a_, b in zip(s1, s2, strict=True))
         g1 = got[(name, 1)]
         runs = g1[0]["runs"]
         def per(key: str, g1: list[dict] = g1, runs: int = runs) -> float:
@@ -322,7 +328,7 @@ def main() -> None:
                      f"{statistics.median(cpu1):.0f}",
                      f"{statistics.median(r2):.0f} ({min(r2):.0f}-{max(r2):.0f})", f"{ratio:.2f}x",
                      f"{statistics.median(machine):.2f}x ({min(machine):.2f}-{max(machine):.2f})",
-                     f"{of_machine:.0%}",
+                     f"{of_machine:.0%}", f"{steady:.2f}x",
                      f"{statistics.median(runs / c for c in cpu2):.0f}", f"{bound:.2f}x",
                      f"{statistics.median(g['cpu'] for g in g1):.2f} / {statistics.median(cpu2):.2f} "
                      f"({statistics.median(g['cpu'] for g in g2):.2f})",
@@ -334,7 +340,7 @@ def main() -> None:
                      f"{total - per('planner') - per('truth'):.2f}"])
     print(f"\n{spec} x 9 point planners; median (min-max) of {a.repeat} sweeps per column, interleaved")
     print(table(["code", "runs", "-j 1 runs/s", "-j 1 runs per CPU s", "-j 2 runs/s", "-j 2 / -j 1",
-                 "machine: 2 CPU loops / 1", "-j 2 / -j 1 of the machine's",
+                 "machine: 2 CPU loops / 1", "-j 2 / -j 1 of the machine's", "-j 2 / -j 1 after the first result",
                  "-j 2 runs per CPU s (all processes)", "-j 2 / -j 1 if CPU-bound", "CPU s -j 1 / -j 2 (parent)",
                  "first result -j 1 wall / CPU / -j 2 wall (API)", "first line (bugnav bench)",
                  "ms per run -j 1 = planner + truth + rest"], rows))
