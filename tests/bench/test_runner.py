@@ -138,6 +138,22 @@ def test_chunks_keep_scenes_whole_and_biggest_first():
 
 
 
+def test_default_chunks_shrink_to_single_scenes_at_the_end():
+    # guided scheduling: the workers finish within about one scene of each other
+    plan = plan_sweep([fake_suite(n=200)], FAKE.registry(), ["walker", "greedy"])
+    total = sum(j.cost() for j in plan)
+    for workers in (1, 2, 4):
+        chunks = make_chunks(plan, workers)
+        sizes = [len(c) for c in chunks]
+        assert sum(sizes) == 200 and sizes[0] > 1
+        assert sizes[-2 * workers:] == [1] * (2 * workers)
+        left = total
+        for c in chunks:  # each chunk was below the bound before its last scene, the bound shrinking
+            cost = sum(j.cost() for j in c)
+            assert cost - c[-1].cost() < min(total / (16 * workers), left / (4 * workers))
+            left -= cost
+
+
 def _small_real_suite():
     from tests.strategies import random_scene
 

@@ -222,8 +222,11 @@ def make_chunks(jobs: Sequence[SceneJob], workers: int,
                 chunk_runs: int | None = None) -> list[list[SceneJob]]:
     """Group scene jobs into chunks, largest first (so no core idles on a big scene at the end).
 
-    ``chunk_runs`` fixes the number of runs per chunk; by default a chunk holds about 1/(16 x workers)
-    of the total cost, between 1 and 64 runs, and never splits a scene.
+    ``chunk_runs`` fixes the number of runs per chunk. By default a chunk holds about 1/(16 x workers)
+    of the total cost, at most 64 runs, and never splits a scene. Towards the end the chunks shrink
+    (guided scheduling): a chunk holds at most 1/(4 x workers) of the cost still to be grouped, so the
+    last chunks are single scenes and the workers finish within about one scene of each other
+    instead of one whole chunk (half a chunk's time, on average, with one core idle).
     """
     order = sorted(jobs, key=lambda j: -j.cost())
     chunks: list[list[SceneJob]] = []
@@ -239,16 +242,18 @@ def make_chunks(jobs: Sequence[SceneJob], workers: int,
                 chunks.append(cur)
                 cur, n = [], 0
     else:
+        w = max(1, workers)
         total = sum(j.cost() for j in order)
-        target = total / (16 * max(1, workers))
+        left = total  # the cost not yet in a closed chunk
         c = 0.0
         n = 0
         for j in order:
             cur.append(j)
             c += j.cost()
             n += len(j.runs)
-            if c >= target or n >= 64:
+            if c >= min(total / (16 * w), left / (4 * w)) or n >= 64:
                 chunks.append(cur)
+                left -= c
                 cur, c, n = [], 0.0, 0
     if cur:
         chunks.append(cur)
