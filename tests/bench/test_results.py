@@ -57,7 +57,7 @@ def test_same_key_in_another_process():
 
 def test_reader_skips_and_reports_malformed_lines(tmp_path):
     p = tmp_path / "r.jsonl"
-    good = [json.dumps({"key": f"k{i}", "suite": "s", "scene": f"x{i}", "outcome": "reached"})
+    good = [json.dumps({"key": f"k{i}", "suite": "s", "scene": f"x{i}", "planner": "bug2", "outcome": "reached"})
             for i in range(3)]
     p.write_bytes("\n".join([good[0], "not json", json.dumps({"nokey": 1}), "[1, 2]", good[1], "",
                              good[0], good[2], '{"key": "k9", "sui'])
@@ -74,18 +74,59 @@ def test_reader_skips_and_reports_malformed_lines(tmp_path):
     assert R.read_results(tmp_path / "absent.jsonl").records == []
 
 
+def _record(key, scene, suite="s", planner="bug2", outcome="reached"):
+    """The smallest record the reader accepts (every field of REQUIRED_FIELDS)."""
+    return {"key": key, "suite": suite, "scene": scene, "planner": planner, "outcome": outcome}
+
+
+def test_a_line_without_a_records_fields_is_damaged_not_a_record(tmp_path):
+    """A JSON object with a key but not the fields every record has (as `bugnav bench` writes them:
+    jobs._head plus the outcome) is reported by line and field, never used (a line with only
+    {"v": 1, "key": ...} used to become a suite of the report)."""
+    from bugnav.bench.jobs import PlannedRun, died_record
+
+    p = tmp_path / "r.jsonl"
+    full = _record("k0", "x0")
+    bad = [{"v": 1, "key": "k1"}, {**full, "key": "k2", "suite": None}, {k: v for k, v in full.items() if k != "planner"},
+           {**full, "key": "k4", "outcome": ""}, {**full, "key": "k5", "scene": ["a"]},
+           {**full, "key": "k6", "scene_index": "3"}, {**full, "key": "k7", "label": 7},
+           {**full, "key": "k8", "scene_index": True}]
+    p.write_text("".join(json.dumps(r) + "\n" for r in [full, *bad]))
+    rf = R.read_results(p)
+    assert [r["key"] for r in rf.records] == ["k0"]
+    assert rf.malformed == [(2, "missing field 'suite'"), (3, "field 'suite' must be a string, got null"),
+                            (4, "missing field 'planner'"), (5, "field 'outcome' is empty"),
+                            (6, "field 'scene' must be a string, got [\"a\"]"),
+                            (7, "field 'scene_index' must be an integer, got \"3\""),
+                            (8, "field 'label' must be a string, got 7"),
+                            (9, "field 'scene_index' must be an integer, got true")]
+    assert rf.notes("r.jsonl")[0] == ("r.jsonl: skipped 8 malformed line(s): 2, 3, 4, 5, 6, 7, 8, 9 "
+                                      "(first: missing field 'suite')")
+    # every record the sweep writes has the fields (tests/bench/test_runner.py reads whole sweeps back
+    # with no malformed line), a run whose worker died too
+    run = PlannedRun(suite="s", scene="x", group="g", scene_index=0, planner="bug2", label="bug2",
+                     robot="point", complete=True, params={}, key="k")
+    died = died_record(run, Scene((0, 0), (10, 0), [BOX]), None, "worker died")
+    assert R._record_problem(died) == "" and set(R.REQUIRED_FIELDS) <= set(died)
+    # a whole line is never cut away by the writer's tail repair, even one that is not a record
+    p.write_text(json.dumps({"v": 1, "key": "k1"}))
+    with R.ResultsWriter(p) as w:
+        assert "newline" in w.note
+    assert p.read_text() == json.dumps({"v": 1, "key": "k1"}) + "\n"
+
+
 def test_writer_truncates_a_torn_tail_and_restores_a_lost_newline(tmp_path):
     p = tmp_path / "r.jsonl"
-    rec = json.dumps({"key": "a", "suite": "s", "scene": "x"})
+    rec = json.dumps(_record("a", "x"))
     p.write_text(rec + "\n" + '{"key": "b", "suite": "s", "sc')
     with R.ResultsWriter(p) as w:
         assert "torn" in w.note
-        w.write([{"key": "c", "suite": "s", "scene": "z"}])
-    assert lines(p) == [rec.encode(), b'{"key":"c","suite":"s","scene":"z"}', b""]
+        w.write([_record("c", "z")])
+    assert lines(p) == [rec.encode(), json.dumps(_record("c", "z"), separators=(",", ":")).encode(), b""]
     p.write_text(rec)  # complete record, newline lost
     with R.ResultsWriter(p) as w:
         assert "newline" in w.note
-        w.write([{"key": "d", "suite": "s", "scene": "z"}])
+        w.write([_record("d", "z")])
     assert [r["key"] for r in R.read_results(p).records] == ["a", "d"]
     p.write_text('{"key": "b", "sui')  # only a torn line: the file becomes empty
     with R.ResultsWriter(p) as w:

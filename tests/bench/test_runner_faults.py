@@ -369,7 +369,7 @@ os._exit(0)                 # the sweep dies without releasing anything
             assert w.notes[0].startswith(f"{out}: took over the lock of a sweep that is no longer running (pid ")
             assert w.notes[0].endswith(f"(still held by its leftover process(es) {orphan}, which do not write "
                                        "to the file)")
-            w.write([{"key": "k1", "suite": "s", "scene": "x"}])
+            w.write([{"key": "k1", "suite": "s", "scene": "x", "planner": "p", "outcome": "reached"}])
         assert [r["key"] for r in R.read_results(out).records] == ["k1"]
     finally:
         with contextlib.suppress(OSError):

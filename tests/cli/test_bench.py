@@ -68,3 +68,20 @@ def test_bench_then_report_with_real_planners_whose_parameters_hold_infinity(tmp
     res = _cli("report", out, "-o", tmp_path / "rep", "--no-charts")
     assert res.exit_code == 0, res.output
     assert (tmp_path / "rep" / "index.html").is_file() and "4 runs planned" not in res.output
+
+
+def test_report_refuses_a_file_whose_lines_lack_a_records_fields(tmp_path):
+    """A line with only {"v": 1, "key": ...} is not a record: `bugnav report` names the file, the line
+    and the missing field instead of building a suite from it, and `bench` will not append to it."""
+    import json
+
+    p = tmp_path / "r.jsonl"
+    p.write_text(json.dumps({"v": 1, "key": "abc"}) + "\n")
+    res = _cli("report", p, "-o", tmp_path / "rep", "--no-charts", "--no-viewers")
+    assert res.exit_code == 2 and "Traceback" not in res.output
+    assert res.stderr == (f"error: {p}: no valid result line (line 1: missing field 'suite'): not a results file "
+                          "written by bugnav bench\n")
+    assert not (tmp_path / "rep").exists()
+    res = _cli("bench", "block", "-p", "bug2", "-o", p, "-j", "1", "--no-progress")
+    assert res.exit_code == 2 and "line 1: missing field 'suite'" in res.stderr
+    assert p.read_text() == json.dumps({"v": 1, "key": "abc"}) + "\n"  # untouched

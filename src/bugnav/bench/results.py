@@ -5,7 +5,8 @@ small batch, so a process killed with SIGKILL loses at most the runs that were i
 kill can leave behind is a torn last line (bytes without a terminating newline):
 
 * :func:`read_results` never raises on bad content: it skips every line that is not a complete JSON
-  record (torn tail, garbage, a record without a key) and reports it in ``ResultsFile.malformed``;
+  record (torn tail, garbage, an object without one of :data:`REQUIRED_FIELDS`) and reports it in
+  ``ResultsFile.malformed`` (line number and reason, e.g. ``missing field 'suite'``);
 * :class:`ResultsWriter` repairs the tail before it appends: a torn fragment is truncated away (its run
   is then missing from the file, so the next sweep redoes it); a complete record that only lost its
   newline gets the newline back.
@@ -191,7 +192,36 @@ def entry_id(record: Mapping[str, Any]) -> tuple[str, str, str]:
     return (str(record["key"]), str(record.get("suite", "")), str(record.get("scene", "")))
 
 
-def _parse_line(raw: bytes) -> tuple[dict[str, Any] | None, str]:
+#: the fields every record has (``bugnav bench`` writes them all, a run that raised or whose worker died
+#: too) and that the readers need: the run key, where it ran (suite, scene), what ran, how it ended.
+#: A line without one of them is not a record but a damaged line (reported, never used).
+REQUIRED_FIELDS = ("key", "suite", "scene", "planner", "outcome")
+#: optional fields that a reader uses as they are, when present: their type is checked too
+_OPTIONAL_TYPES: dict[str, tuple[type, ...]] = {"label": (str,), "group": (str,), "robot": (str,),
+                                                "scene_index": (int,)}
+
+
+def _record_problem(obj: Mapping[str, Any]) -> str:
+    """Why the JSON object ``obj`` is not a usable record ("" if it is one)."""
+    for name in REQUIRED_FIELDS:
+        if name not in obj:
+            return f"missing field '{name}'"
+        v = obj[name]
+        if not isinstance(v, str):
+            return f"field '{name}' must be a string, got {json.dumps(v)[:40]}"
+        if not v and name in ("key", "planner", "outcome"):
+            return f"field '{name}' is empty"
+    for name, types in _OPTIONAL_TYPES.items():
+        v = obj.get(name)
+        if v is not None and (not isinstance(v, types) or isinstance(v, bool)):
+            want = "an integer" if types == (int,) else "a string"
+            return f"field '{name}' must be {want}, got {json.dumps(v)[:40]}"
+    return ""
+
+
+def _parse_line(raw: bytes, complete: bool = True) -> tuple[dict[str, Any] | None, str]:
+    """The record on one line, or (None, why not). ``complete=False``: any JSON object with a key
+    (what :func:`repair_tail` keeps: a whole line is never cut away, only a torn one)."""
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError:
@@ -207,7 +237,8 @@ def _parse_line(raw: bytes) -> tuple[dict[str, Any] | None, str]:
     key = obj.get("key")
     if not isinstance(key, str) or not key:
         return None, "no 'key'"
-    return obj, ""
+    why = _record_problem(obj) if complete else ""
+    return (None, why) if why else (obj, "")
 
 
 def read_results(path: str | os.PathLike[str]) -> ResultsFile:
@@ -274,7 +305,7 @@ def repair_tail(path: str | os.PathLike[str]) -> str:
             pos = lo
         f.seek(start)
         tail = f.read(size - start)
-        rec, _ = _parse_line(tail)
+        rec, _ = _parse_line(tail, complete=False)
         if rec is not None:
             f.seek(size)
             f.write(b"\n")

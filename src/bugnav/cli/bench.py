@@ -248,7 +248,8 @@ def _refuse_foreign_file(path: Path) -> None:
     if path.is_file() and path.stat().st_size > 0:
         got = read_results(path)
         if not got.records:
-            raise BugnavError(f"{path}: not a bugnav results file (no valid result line); "
+            first = f"; line {got.malformed[0][0]}: {got.malformed[0][1]}" if got.malformed else ""
+            raise BugnavError(f"{path}: not a bugnav results file (no valid result line{first}); "
                               "refusing to write to it")
 
 
@@ -412,8 +413,10 @@ def report_cmd(
             raise BugnavError(f"--max-scene-bars must be >= 0, got {max_scene_bars}")
         from bugnav.bench.results import read_results
 
-        if not read_results(results).records:
-            raise BugnavError(f"{results}: no valid result line: not a results file written by bugnav bench")
+        got = read_results(results)
+        if not got.records:
+            first = f" (line {got.malformed[0][0]}: {got.malformed[0][1]})" if got.malformed else ""
+            raise BugnavError(f"{results}: no valid result line{first}: not a results file written by bugnav bench")
         output_folder(out)
         # every file of an earlier report stays whole, whatever happens (a full disk, a kill)
         with staged_folder(out) as stage:
