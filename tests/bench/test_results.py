@@ -87,7 +87,8 @@ def test_a_line_without_a_records_fields_is_damaged_not_a_record(tmp_path):
 
     p = tmp_path / "r.jsonl"
     full = _record("k0", "x0")
-    bad = [{"v": 1, "key": "k1"}, {**full, "key": "k2", "suite": None}, {k: v for k, v in full.items() if k != "planner"},
+    bad = [{"v": 1, "key": "k1"}, {**full, "key": "k2", "suite": None},
+           {k: v for k, v in full.items() if k != "planner"},
            {**full, "key": "k4", "outcome": ""}, {**full, "key": "k5", "scene": ["a"]},
            {**full, "key": "k6", "scene_index": "3"}, {**full, "key": "k7", "label": 7},
            {**full, "key": "k8", "scene_index": True}]
