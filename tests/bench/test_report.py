@@ -60,3 +60,41 @@ def test_report_vehicle_columns_use_simulated_time(tmp_path):
     assert ("| `mbug` | 3 | 66.7% | – | 0 | 0 | 0 | 0 | 1 | 0 | 15.00 | 1.050 | 1.050 | 1.095 | – | – | 0 "
             "| 200.00 |") in md
     assert "| e2 | 10.000 | 12.000 (collided) / 3.0 s sim |" in md
+
+
+def test_control_characters_from_a_results_file_never_reach_the_report(tmp_path):
+    """Suite, scene, planner label, group and outcome strings of a hostile results file: every
+    Markdown table row keeps its cell count, no control character reaches any file of the report (a
+    terminal escape, a line break, NUL), and a `$` in a name does not break the charts (mathtext)."""
+    import re
+
+    from bugnav.cli.web import report_viewers
+
+    evil = "\x1b[31m\n|\r\x00\u2028\u202e$\\frac{$"
+    shown = "\\x1b[31m\\n\\|\\r\\x00\\u2028\\u202e$\\frac{$"  # as the Markdown shows it
+    recs = synthetic_records()
+    for r in recs:
+        r["suite"] = "syn" + evil
+        r["scene"] = r["scene"] + evil
+        r["label"] = r["label"] + evil
+        r["group"] = r["group"] + evil
+    recs[-1]["outcome"] = "weird" + evil
+    p = tmp_path / "r.jsonl"
+    p.write_text("".join(json.dumps(r) + "\n" for r in recs))
+    files = write_report(p, tmp_path / "rep")
+    report_viewers(p, tmp_path / "rep")  # the index.html of `bugnav report` (suites not rebuilt: listed)
+    assert len(files.charts) == 5  # every chart drawn despite the '$'
+    bad = re.compile("[\x00-\x1f\x7f-\x9f\u2028\u2029\u202e]")
+    for f in (tmp_path / "rep").rglob("*"):
+        if f.suffix in (".md", ".html"):
+            text = f.read_text()
+            lines = text.split("\n")
+            assert not any(bad.search(line) for line in lines), f
+    md = next(iter(files.suites.values())).read_text()
+    assert f"# Suite `syn{shown}`" in md
+    for table in re.findall(r"((?:^\|.*\|$\n?)+)", md, flags=re.M):
+        rows = table.strip("\n").split("\n")
+        cells = {len(re.split(r"(?<!\\)\|", row)) for row in rows}
+        assert len(cells) == 1, rows  # no row split or merged by a name
+    assert f"5.000 (weird{shown}) / 10.0 ms" in md
+    assert "s1\\x1b[31m" in (tmp_path / "rep" / "index.html").read_text()

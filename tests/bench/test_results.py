@@ -198,3 +198,31 @@ def test_jsonable_fast_paths_change_nothing():
         assert dump(got) == dump(want)
 
     check()
+
+
+def test_display_text_escapes_every_control_character_and_keeps_printable_text():
+    import unicodedata
+
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    assert R.display_text("a\x1b[31mb\nc\r\x00d\te\x7f\x85") == "a\\x1b[31mb\\nc\\r\\x00d\\te\\x7f\\x85"
+    assert R.display_text("\u2028\u2029\u202e\u2066\ud800") == "\\u2028\\u2029\\u202e\\u2066\\ud800"
+    assert R.display_text("maze-3 ü 中 ✓ a\u00a0b \u200d|`$") == "maze-3 ü 中 ✓ a\u00a0b \u200d|`$"
+    assert R.display_text(None) == "None" and R.display_text(7) == "7"
+
+    def unsafe(ch):
+        return unicodedata.category(ch) in ("Cc", "Cs", "Zl", "Zp") or ord(ch) in R._BIDI_CONTROLS
+
+    @settings(max_examples=300, deadline=None)
+    @given(st.text(st.one_of(st.characters(), st.sampled_from("\x1b\n\r\x00\u2028\u202e\ud800\x85")),
+                   max_size=30))
+    def check(text):
+        out = R.display_text(text)
+        assert not any(unsafe(c) for c in out)
+        assert "\n" not in out and "\r" not in out and "\x1b" not in out
+        if not any(unsafe(c) for c in text):
+            assert out == text  # only what is unsafe changes
+        assert R.display_text(out) == out  # idempotent: escaping twice changes nothing more
+
+    check()

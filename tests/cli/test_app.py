@@ -535,3 +535,19 @@ def test_a_symlink_loop_as_output_is_refused_and_stays_a_link(tmp_path):
                     f"cannot create it: {tmp_path / 'd1'} is a symbolic link to nothing (or a loop of them)")
     assert (tmp_path / "d1").is_symlink() and sorted(p.name for p in tmp_path.iterdir()) == [
         "d1", "d2", "lo1.json", "lo2.json"]
+
+
+def test_a_value_error_whose_message_starts_with_a_blank_line_is_still_said(capsys):
+    """matplotlib's mathtext errors begin with a newline: the error line was a bare 'error: '."""
+    import typer
+
+    from bugnav.cli.app import cli_errors
+
+    with pytest.raises(typer.Exit) as info:
+        with cli_errors():
+            raise ValueError("\n\\frac{\n     ^\nParseSyntaxException: Expected \\frac{num}{den}")
+    assert info.value.exit_code == 2
+    assert capsys.readouterr().err == "error: \\frac{\n"
+    with pytest.raises(typer.Exit), cli_errors():
+        raise ValueError("\n \n")
+    assert capsys.readouterr().err == "error: ValueError\n"

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from bugnav.bench.results import read_results
+from bugnav.bench.results import display_text, read_results
 from bugnav.bench.stats import PlannerSummary, SuiteSummary, finite, sim_time, summarize
 
 MAX_SCENE_BARS = 24
@@ -41,8 +41,10 @@ def _num(x: float | None, digits: int = 3) -> str:
     return "–" if x is None else f"{x:.{digits}f}"
 
 
-def _md_escape(text: str) -> str:
-    return text.replace("|", "\\|")
+def _md_escape(text: Any) -> str:
+    """Text from the results file in a Markdown table: control characters escaped (one helper for every
+    renderer: :func:`~bugnav.bench.results.display_text`), ``|`` escaped so it cannot split a row."""
+    return display_text(text).replace("|", "\\|")
 
 
 def slug(name: str) -> str:
@@ -103,7 +105,7 @@ def suite_markdown(s: SuiteSummary, charts: Mapping[str, str], max_scene_bars: i
     truth += f", {n_unknown} without ground truth)" if n_unknown else ")"
     out += [truth + f"; {sum(p.runs for p in s.planners.values())} runs.", ""]
     if len(s.groups) > 1:
-        out.append("Scenes by source: " + ", ".join(f"`{g}` {n}" for g, n in s.groups.items()) + ".")
+        out.append("Scenes by source: " + ", ".join(f"`{_md_escape(g)}` {n}" for g, n in s.groups.items()) + ".")
         out.append("")
     columns = list(COLUMNS)
     if any(p.robot == "vehicle" for p in s.planners.values()):
@@ -144,7 +146,7 @@ def _cell(rec: Mapping[str, Any] | None) -> str:
     t = finite(rec.get("wall_time"))
     text = _num(length) if length is not None else "–"
     if rec.get("outcome") != "reached":
-        text += f" ({rec.get('outcome')})"
+        text += f" ({_md_escape(rec.get('outcome'))})"
     st = sim_time(rec)
     if rec.get("robot") == "vehicle" and st is not None:
         text += f" / {st:.1f} s sim"
@@ -184,7 +186,7 @@ def write_report(results: str | os.PathLike[str], out_dir: str | os.PathLike[str
     rf = read_results(results)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    files = ReportFiles(index=out / "index.md", notes=rf.notes(Path(results).name))
+    files = ReportFiles(index=out / "index.md", notes=[display_text(n) for n in rf.notes(Path(results).name)])
     suites = summarize(rf.records)
     used: set[str] = {"index"}  # the report's own page: a suite called `index` becomes index-2.md
     rows = []
@@ -202,7 +204,7 @@ def write_report(results: str | os.PathLike[str], out_dir: str | os.PathLike[str
         files.suites[name] = md
         runs = sum(p.runs for p in s.planners.values())
         rows.append(f"| [`{_md_escape(name)}`]({base}.md) | {len(s.scenes)} | {len(s.planners)} | {runs} |")
-    index = ["# Benchmark report", "", f"From `{Path(results).name}`: {len(rf.records)} runs in "
+    index = ["# Benchmark report", "", f"From `{_md_escape(Path(results).name)}`: {len(rf.records)} runs in "
              f"{len(suites)} suite(s).", ""]
     if files.notes:
         index += [f"- {n}" for n in files.notes] + [""]

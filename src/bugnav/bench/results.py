@@ -150,6 +150,37 @@ def _jsonable(obj: Any) -> Any:
     return str(obj)
 
 
+# ---------------------------------------------------------------------------------- displaying text
+
+#: the invisible characters that reorder the text around them (bidirectional embeddings, overrides,
+#: isolates and marks): a name holding one can show as another
+_BIDI_CONTROLS = frozenset([0x061C, 0x200E, 0x200F, *range(0x202A, 0x202F), *range(0x2066, 0x206A)])
+
+
+def display_text(value: Any) -> str:
+    """``value`` as text that is safe to render anywhere (a terminal, a Markdown or HTML table, a chart
+    title): every control character (C0, DEL, C1), line or paragraph separator, lone surrogate and
+    bidirectional control is written as its escape (``\\x1b``, ``\\n``, ``\\u2028``, ...). Printable text
+    comes back unchanged.
+
+    A results file is data from outside: its suite, scene, planner, label, group and outcome strings
+    go through this on their way into every report (bench.report, viz.report, the report's viewers),
+    so a hostile line cannot break a table row or send escape sequences to a terminal."""
+    text = value if isinstance(value, str) else str(value)
+    if text.isprintable():  # the fast path; every character it lets through is safe
+        return text
+    import unicodedata
+
+    out = []
+    for ch in text:
+        o = ord(ch)
+        if o in _BIDI_CONTROLS or unicodedata.category(ch) in ("Cc", "Cs", "Zl", "Zp"):
+            out.append(ch.encode("unicode_escape").decode("ascii"))
+        else:
+            out.append(ch)
+    return "".join(out)
+
+
 # ------------------------------------------------------------------------------------------ reading
 
 

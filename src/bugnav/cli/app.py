@@ -154,7 +154,8 @@ def cli_errors():
         typer.echo(f"error: {exc.filename}: {what}" if exc.filename is not None else f"error: {what}", err=True)
         raise typer.Exit(2) from None
     except ValueError as exc:  # a bad value that got past the option checks (e.g. a generator parameter)
-        typer.echo(f"error: {str(exc).splitlines()[0] if str(exc) else type(exc).__name__}", err=True)
+        first = next((line.strip() for line in str(exc).splitlines() if line.strip()), type(exc).__name__)
+        typer.echo(f"error: {first}", err=True)  # the first line that says something (not a blank one)
         raise typer.Exit(2) from None
 
 

@@ -432,8 +432,10 @@ def report_cmd(
                 from bugnav.cli.web import report_viewers
 
                 index, _ = report_viewers(results, stage.path)
+        from bugnav.bench.results import display_text
+
         for note in files.notes:
-            typer.echo(f"note: {stage.text(note)}", err=True)
+            typer.echo(f"note: {display_text(stage.text(note))}", err=True)
         typer.echo(f"wrote {stage.final(files.index)} ({len(files.suites)} suite page(s), "
                    f"{len(files.charts)} chart(s))")
         if index is not None:

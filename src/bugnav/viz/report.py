@@ -17,6 +17,7 @@ from typing import Any
 
 from bugnav.bench.report import MAX_SCENE_BARS, ReportFiles
 from bugnav.bench.report import write_report as write_report_text
+from bugnav.bench.results import display_text
 from bugnav.bench.stats import SuiteSummary, finite, sim_time
 
 __all__ = ["write_report", "suite_charts", "ratio_boxplot", "scene_bars", "group_bars"]
@@ -45,6 +46,15 @@ def suite_charts(s: SuiteSummary, out: Path, base: str, max_scene_bars: int) -> 
     return names
 
 
+def _chart_text(text: Any) -> str:
+    """Text from the results file on a chart: control characters escaped
+    (:func:`~bugnav.bench.results.display_text`, the one helper of every renderer), ``$`` escaped so it
+    is not read as mathtext (an unbalanced ``$`` made the chart, and so the report, fail), and a
+    leading ``_`` kept visible (matplotlib leaves such labels out of a legend)."""
+    t = display_text(text).replace("$", "\\$")
+    return " " + t if t.startswith("_") else t
+
+
 def _figure(width: float, height: float) -> Any:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -62,14 +72,14 @@ def ratio_boxplot(s: SuiteSummary, path: Path) -> bool:
     fig = _figure(max(6.0, 0.9 * len(rows) + 2), 4.5)
     ax = fig.add_subplot(1, 1, 1)
     ax.boxplot([p.ratios for p in rows], showfliers=True, whis=(5, 95))
-    ax.set_xticks(range(1, len(rows) + 1), [p.label for p in rows], rotation=30, ha="right")
+    ax.set_xticks(range(1, len(rows) + 1), [_chart_text(p.label) for p in rows], rotation=30, ha="right")
     lo = min(min(p.ratios) for p in rows)
     hi = max(max(p.ratios) for p in rows)
     if lo > 0 and hi / lo > 20:
         ax.set_yscale("log")
     ax.axhline(1.0, color="0.5", lw=0.8, ls="--")
     ax.set_ylabel("path length / optimal")
-    ax.set_title(f"{s.name}: ratio to optimal (reached runs; whiskers 5-95%)")
+    ax.set_title(f"{_chart_text(s.name)}: ratio to optimal (reached runs; whiskers 5-95%)")
     fig.tight_layout()
     fig.savefig(path)
     return True
@@ -109,7 +119,7 @@ def scene_bars(s: SuiteSummary, path: Path, kind: str) -> bool:
         what, ylabel = "time to reach the goal", "simulated time (s)"
     else:
         what, ylabel = "time per run", "time per run (ms)"
-    return _grouped_bars(s.scenes, series, ylabel, f"{s.name}: {what} per scene", path)
+    return _grouped_bars(s.scenes, series, ylabel, f"{_chart_text(s.name)}: {what} per scene", path)
 
 
 def group_bars(s: SuiteSummary, path: Path, kind: str) -> bool:
@@ -124,7 +134,7 @@ def group_bars(s: SuiteSummary, path: Path, kind: str) -> bool:
         series.append((lab, vals))
     ylabel = "mean path length / optimal" if kind == "ratio" else "mean time per run (ms)"
     what = "mean ratio to optimal" if kind == "ratio" else "mean time per run"
-    return _grouped_bars(list(s.groups), series, ylabel, f"{s.name}: {what} per source", path)
+    return _grouped_bars(list(s.groups), series, ylabel, f"{_chart_text(s.name)}: {what} per source", path)
 
 
 def _grouped_bars(categories: Sequence[str], series: Sequence[tuple[str, Sequence[float]]], ylabel: str,
@@ -146,10 +156,11 @@ def _grouped_bars(categories: Sequence[str], series: Sequence[tuple[str, Sequenc
     for i, (lab, vals) in enumerate(series):
         xs = [k + (i - (n - 1) / 2) * width for k in range(len(categories))]
         kw = {"color": "0.35"} if lab == "optimal" else {}
-        ax.bar(xs, [0.0 if math.isnan(v) else v for v in vals], width=width, label=lab, **kw)
+        ax.bar(xs, [0.0 if math.isnan(v) else v for v in vals], width=width, label=_chart_text(lab), **kw)
     if ax.get_yscale() == "log":
         ax.set_ylim(bottom=0.8 * min(vals_all))
-    ax.set_xticks(range(len(categories)), list(categories), rotation=35, ha="right", fontsize=8)
+    ax.set_xticks(range(len(categories)), [_chart_text(c) for c in categories], rotation=35, ha="right",
+                  fontsize=8)
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     ax.legend(fontsize=7, ncol=min(5, n), loc="best")

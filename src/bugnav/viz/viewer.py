@@ -20,6 +20,8 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from bugnav.bench.results import display_text
+
 __all__ = ["html", "viewer_data", "run_data", "scene_data", "write_viewers", "index_html", "page",
            "asset", "SCAN_BUDGET"]
 
@@ -255,13 +257,19 @@ def _json_for_script(data: Any) -> str:
     return text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
 
 
+def _text(value: Any) -> str:
+    """Text in a page: control characters escaped (:func:`~bugnav.bench.results.display_text`, the one
+    helper of every renderer: a name may come from a results file), then HTML-escaped."""
+    return _html.escape(display_text(value))
+
+
 def page(title: str, body: str, *, scripts: Sequence[str] = (), styles: Sequence[str] = ()) -> str:
     """A complete HTML page with the given inline scripts and styles."""
     css = "\n".join(f"<style>\n{s}\n</style>" for s in styles)
     js = "\n".join(f"<script>\n{s}\n</script>" for s in scripts)
     return (f"<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
             f"<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
-            f"<title>{_html.escape(title)}</title>\n{css}\n</head>\n<body>\n{body}\n{js}\n</body>\n</html>\n")
+            f"<title>{_text(title)}</title>\n{css}\n</head>\n<body>\n{body}\n{js}\n</body>\n</html>\n")
 
 
 _PAGE_CSS = "body { margin: 12px; } h1 { font: 600 18px system-ui, sans-serif; margin: 0 0 8px 0; }"
@@ -281,7 +289,7 @@ def html(results: Any, scene: Any = None, *, title: str | None = None, optimal: 
         name = results[0]["scene"] if isinstance(results[0], Mapping) else results[0].scene
         scene = resolve_scene(name)
     data = viewer_data(scene, results, optimal=optimal, title=title)
-    head = f"<h1>bugnav — {_html.escape(data['title'])}</h1>"
+    head = f"<h1>bugnav — {_text(data['title'])}</h1>"
     body = (f"{head}\n<div id=\"bn-root\"></div>\n"
             f"<script id=\"bn-data\" type=\"application/json\">{_json_for_script(data)}</script>")
     boot = ("window.viewer = BugnavViewer.create(document.getElementById('bn-root'), "
@@ -297,16 +305,16 @@ def _safe_name(name: str) -> str:
 
 def index_html(title: str, rows: Sequence[Mapping[str, Any]], notes: Sequence[str] = ()) -> str:
     """An index page: one row per scene (``href``, ``scene``, ``runs``: [(label, outcome, length)])."""
-    out = [f"<h1>{_html.escape(title)}</h1>"]
+    out = [f"<h1>{_text(title)}</h1>"]
     if notes:
-        out.append("<ul class=\"notes\">" + "".join(f"<li>{_html.escape(n)}</li>" for n in notes) + "</ul>")
+        out.append("<ul class=\"notes\">" + "".join(f"<li>{_text(n)}</li>" for n in notes) + "</ul>")
     out.append("<table><thead><tr><th>scene</th><th>runs (outcome, length)</th></tr></thead><tbody>")
     for r in rows:
-        runs = "; ".join(f"{_html.escape(str(lab))}: {_html.escape(str(oc))}"
+        runs = "; ".join(f"{_text(str(lab))}: {_text(str(oc))}"
                          + (f" {ln:.3f}" if isinstance(ln, int | float) and math.isfinite(ln) else "")
                          for lab, oc, ln in r.get("runs", ()))
-        cell = (f"<a href=\"{_html.escape(r['href'], quote=True)}\">{_html.escape(r['scene'])}</a>" if r.get("href")
-                else _html.escape(r["scene"]) + (f" <i>({_html.escape(r['why'])})</i>" if r.get("why") else ""))
+        cell = (f"<a href=\"{_html.escape(r['href'], quote=True)}\">{_text(r['scene'])}</a>" if r.get("href")
+                else _text(r["scene"]) + (f" <i>({_text(r['why'])})</i>" if r.get("why") else ""))
         out.append(f"<tr><td>{cell}</td><td>{runs}</td></tr>")
     out.append("</tbody></table>")
     css = ("body { font: 14px/1.4 system-ui, sans-serif; margin: 16px; } table { border-collapse: collapse; } "
