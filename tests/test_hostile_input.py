@@ -699,3 +699,103 @@ def test_a_bad_argument_is_a_usage_error_naming_the_option(script, args, option)
     assert "Traceback" not in p.stderr and p.stdout == ""
     last = p.stderr.strip().splitlines()[-1]
     assert last.startswith(f"{script}: error:") and option in last, last
+
+
+# ----------------------------------------------------------------- paths that cannot be used
+
+
+def _cli(*args):
+    from tests.cli.invoke import _cli as invoke
+
+    return invoke(*args)
+
+
+def _path_commands(p, tmp_path):
+    """Every command that reads a path the user gives: (kind, argv), kind the key of its message."""
+    out = tmp_path / "out"
+    return [
+        ("bench movingai", ["bench", f"movingai:{p}", "-o", out / "r.jsonl"]),
+        ("bench", ["bench", str(p), "-o", out / "r.jsonl"]), ("bench", ["bench", f"s=dir:{p}", "-o", out / "r.jsonl"]),
+        ("run", ["run", p, "-p", "bug2"]), ("validate", ["validate", p]), ("show", ["show", p, "-o", out / "x.png"]),
+        ("animate", ["animate", p, "-p", "bug2", "-o", out / "x.gif"]),
+        ("view", ["view", p, "-p", "bug2", "-o", out / "x.html"]),
+        ("import", ["import", "movingai", p, "-o", out / "m"]),
+        ("import", ["import", "ros", p, "--start", "0", "0", "--goal", "1", "1", "-o", out / "o.yaml"]),
+        ("report", ["report", p, "-o", out / "rep"]),
+    ]
+
+
+@pytest.mark.skipif(not hasattr(os, "symlink"), reason="no symbolic links")
+@pytest.mark.parametrize("kind", ["loop", "dangling", "directory"])
+def test_every_path_taking_command_says_what_is_wrong_with_the_path(tmp_path, kind):
+    """A symlink loop is 'cannot be resolved: symlink loop' (it was 'does not exist' / 'no such
+    file'), a link to nothing says so, a folder where a file belongs is 'a directory' / 'a folder';
+    one line, exit 2, nothing written."""
+    if kind == "loop":
+        p = tmp_path / "loop1.map"
+        os.symlink(tmp_path / "loop2.map", p)
+        os.symlink(p, tmp_path / "loop2.map")
+        want = {"*": "cannot be resolved: symlink loop"}
+    elif kind == "dangling":
+        p = tmp_path / "gone.yaml"
+        os.symlink(tmp_path / "nothing", p)
+        want = {"*": f"is a broken symbolic link (to '{tmp_path / 'nothing'}', which does not exist)"}
+    else:
+        p = tmp_path / "folder.yaml"
+        p.mkdir()
+        # for bench a folder is a directory suite or a folder of maps: this one has no scene files, no maps
+        want = {"*": "is a directory, not a", "report": "is a folder, not a results file",
+                "bench movingai": "no .map files in", "bench": "no scene files (*.yaml, *.yml, *.json) in"}
+    for key, argv in _path_commands(p, tmp_path):
+        res = _cli(*argv)
+        assert res.exit_code == 2, (argv, res.output)
+        assert res.stderr.count("\n") == 1 and res.stderr.startswith("error: "), (argv, res.stderr)
+        assert want.get(key, want["*"]) in res.stderr and str(p) in res.stderr, (argv, res.stderr)
+        assert "does not exist" not in res.stderr.replace("which does not exist", ""), (argv, res.stderr)
+        assert not (tmp_path / "out").exists() or not any((tmp_path / "out").rglob("*.*")), argv
+
+
+def test_a_file_without_read_permission_is_one_line_naming_it(tmp_path, monkeypatch):
+    """chmod 000 (real when not root; as root, where every file is readable, the refusal is mocked at
+    os.open, where the kernel would refuse it)."""
+    import errno
+
+    scene = tmp_path / "locked.yaml"
+    scene.write_text(f"start: [0, 0]\ngoal: [10, 0]\nobstacles: [{SQUARE}]\n")
+    results = tmp_path / "r.jsonl"
+    results.write_text('{"key": "k", "suite": "s", "scene": "x", "planner": "bug2", "outcome": "reached"}\n')
+    scene.chmod(0)
+    results.chmod(0)
+    if os.geteuid() == 0:
+        real_open = os.open
+
+        def refusing_open(path, flags, *args, **kw):
+            if os.fspath(path) in (str(scene), str(results)) and not flags & (os.O_WRONLY | os.O_RDWR):
+                raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), os.fspath(path))
+            return real_open(path, flags, *args, **kw)
+
+        monkeypatch.setattr(os, "open", refusing_open)  # how bugnav opens the files a user names
+        import builtins
+        import io
+
+        real_builtin_open = builtins.open
+
+        def refusing_builtin_open(file, mode="r", *args, **kw):
+            if isinstance(file, str | os.PathLike) and os.fspath(file) in (str(scene), str(results)) \
+                    and not any(c in mode for c in "wa+"):
+                raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), os.fspath(file))
+            return real_builtin_open(file, mode, *args, **kw)
+
+        monkeypatch.setattr(builtins, "open", refusing_builtin_open)
+        monkeypatch.setattr(io, "open", refusing_builtin_open)  # Path.read_bytes
+    try:
+        for argv, want in ((["validate", scene], f"error: {scene}: cannot open the scene file (Permission denied)"),
+                           (["run", scene, "-p", "bug2"], f"error: {scene}: cannot open the scene file "
+                                                          "(Permission denied)"),
+                           (["report", results, "-o", tmp_path / "rep"], f"error: {results}: Permission denied")):
+            res = _cli(*argv)
+            assert res.exit_code == 2, (argv, res.output)
+            assert res.stderr == want + "\n", (argv, res.stderr)
+    finally:
+        scene.chmod(0o644)
+        results.chmod(0o644)

@@ -39,3 +39,29 @@ def test_a_nul_in_the_path_is_one_line_naming_it():
     """os.open raises a bare ValueError ('embedded null byte'), which named neither file nor reason."""
     with pytest.raises(SceneError, match=r"^'a\\x00b.map': a path cannot contain a NUL character$"):
         read_regular("a\0b.map", "MovingAI file")
+
+
+@pytest.mark.skipif(not hasattr(os, "symlink"), reason="no symbolic links")
+def test_missing_reason_tells_a_loop_a_broken_link_and_a_missing_file_apart(tmp_path):
+    from bugnav.io.files import missing_reason
+
+    a, b = tmp_path / "a", tmp_path / "b"
+    os.symlink(b, a)
+    os.symlink(a, b)
+    os.symlink(tmp_path / "nothing", tmp_path / "dangling")
+    (tmp_path / "file").write_text("x")
+    (tmp_path / "dir").mkdir()
+    assert missing_reason(a) == "cannot be resolved: symlink loop"
+    assert missing_reason(a / "inside.yaml") == "cannot be resolved: symlink loop"  # a path through a loop
+    assert missing_reason(tmp_path / "dangling") == \
+        f"is a broken symbolic link (to '{tmp_path / 'nothing'}', which does not exist)"
+    assert missing_reason(tmp_path / "absent") == "does not exist"
+    assert missing_reason(tmp_path / "file" / "x") == "cannot be reached: a part of it is a file, not a folder"
+    assert missing_reason("a\0b") == "cannot be reached: a path cannot contain a NUL character"
+    assert missing_reason(tmp_path / ("x" * 5000)) == "cannot be reached: name too long"
+    assert missing_reason(tmp_path / "file") is None and missing_reason(tmp_path / "dir") is None
+    for p, why in ((a, "cannot be resolved: symlink loop"), (tmp_path / "absent", "no such file"),
+                   (tmp_path / "dangling", "is a broken symbolic link")):
+        with pytest.raises(SceneError) as e:
+            open_regular(p, "scene file")
+        assert str(e.value).startswith(f"{p}: {why}")

@@ -228,7 +228,7 @@ def test_resolve_scene_file_then_builtin_then_error(tmp_path, monkeypatch):
     with pytest.raises(SceneError, match=r"^missing\.yaml: no such scene file and no built-in scene"):
         resolve_scene("missing.yaml")
     (tmp_path / "d.yaml").mkdir()
-    with pytest.raises(SceneError, match=r"^d\.yaml: not a scene file"):
+    with pytest.raises(SceneError, match=r"^d\.yaml: is a directory, not a scene file$"):
         resolve_scene("d.yaml")
 
 

@@ -308,7 +308,12 @@ def _scene_files(spec: str, path: Path) -> list[SuiteScene]:
         raise SuiteError(f"suite {spec!r}: {path} is {describe_mode(path.stat().st_mode)}, not a scene file "
                          f"or a folder of them")
     else:
-        raise SuiteError(f"suite {spec!r}: {path} does not exist (nor is it a known suite or source)")
+        from bugnav.io.files import missing_reason
+
+        why = missing_reason(path) or "does not exist"
+        if why == "does not exist":
+            why += " (nor is it a known suite or source)"
+        raise SuiteError(f"suite {spec!r}: {path} {why}")
     from bugnav.io.scene_file import scene_file_name
 
     group = f"dir:{path}"
@@ -335,10 +340,14 @@ def _movingai(spec: str, path_text: str, opts: dict[str, str],
         raise DataNotFound(f"suite {spec!r}: {exc}") from None
     uses_data = "BUGNAV_DATA" in path_text
     if not path.exists():
-        hint = f" ({DATA_HINT})" if uses_data else ""
+        from bugnav.io.files import missing_reason
+
+        why = missing_reason(path) or "does not exist"
+        hint = f" ({DATA_HINT})" if uses_data and why == "does not exist" else ""
         if missing == "skip":
-            return [], [f"suite {spec!r}: MovingAI data {path} not found; its scenes are skipped{hint}"]
-        raise SuiteError(f"suite {spec!r}: MovingAI map or folder {path} does not exist{hint}")
+            found = "not found" if why == "does not exist" else why
+            return [], [f"suite {spec!r}: MovingAI data {path} {found}; its scenes are skipped{hint}"]
+        raise SuiteError(f"suite {spec!r}: MovingAI map or folder {path} {why}{hint}")
     if path.is_dir():
         maps = sorted(p for p in path.iterdir() if p.suffix == ".map")
         if wanted:

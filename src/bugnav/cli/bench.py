@@ -408,7 +408,12 @@ def report_cmd(
         if results.is_dir():
             raise BugnavError(f"{results}: is a folder, not a results file")
         if not results.is_file():
-            raise FileNotFoundError(2, "No such file", str(results))
+            from bugnav.io.files import describe_mode, missing_reason
+
+            why = missing_reason(results)
+            if why is None:  # a FIFO, a socket, a device: never opened (a FIFO would block)
+                why = f"is {describe_mode(results.stat().st_mode)}, not a results file"
+            raise BugnavError(f"{results}: {'no such file' if why == 'does not exist' else why}")
         if max_scene_bars < 0:
             raise BugnavError(f"--max-scene-bars must be >= 0, got {max_scene_bars}")
         from bugnav.bench.results import read_results

@@ -49,6 +49,11 @@ def _check_input(path: Path) -> None:
     variable unset (``/movingai/arena.map``), how to set it."""
     if path.exists():
         return
+    from bugnav.io.files import missing_reason
+
+    why = missing_reason(path)
+    if why is not None and why != "does not exist":  # a symlink loop, a broken link, ...
+        raise BugnavError(f"{path}: {why}")
     hint = ""
     if not os.environ.get("BUGNAV_DATA") and path.parts[1:2] in (("movingai",), ("ros",)):
         hint = (" (is $BUGNAV_DATA set? export BUGNAV_DATA=/path/to/shared/data, the folder holding movingai/ "

@@ -21,7 +21,7 @@ from typing import BinaryIO
 
 from bugnav.errors import SceneError
 
-__all__ = ["MAX_FILE_BYTES", "max_file_bytes", "open_regular", "read_regular", "describe_mode"]
+__all__ = ["MAX_FILE_BYTES", "max_file_bytes", "open_regular", "read_regular", "describe_mode", "missing_reason"]
 
 # The largest text file read by default: 64 MB. A scene at the vertex limit (1 000 000 vertices, see
 # bugnav.world.validate.MAX_VERTICES) written by save_scene is about 45 MB.
@@ -58,6 +58,43 @@ def describe_mode(mode: int) -> str:
     return "not a regular file"
 
 
+def missing_reason(path: str | os.PathLike[str]) -> str | None:
+    """Why nothing can be found at ``path``, in words for a one-line error, or ``None`` if something is
+    there (``os.stat`` succeeds: a file, a folder, a FIFO, ...).
+
+    ``"does not exist"``, ``"cannot be resolved: symlink loop"`` (a symbolic link that leads back to
+    itself, or a path through one), ``"is a broken symbolic link (to 'x')"``, ``"cannot be reached:
+    permission denied"`` (a folder on the way that cannot be searched), ``"cannot be reached: a part
+    of it is a file, not a folder"``, ``"cannot be reached: name too long"``. ``Path.exists()`` says
+    False to all of them; a user who made a symlink loop needs to hear that it is one."""
+    import errno
+
+    p = os.fspath(path)
+    if "\0" in p:
+        return "cannot be reached: a path cannot contain a NUL character"
+    try:
+        os.stat(p)
+        return None
+    except OSError as exc:
+        code = exc.errno
+    if code == errno.ELOOP:
+        return "cannot be resolved: symlink loop"
+    if code == errno.ENOENT and os.path.islink(p):
+        try:
+            return f"is a broken symbolic link (to {os.readlink(p)!r}, which does not exist)"
+        except OSError:
+            return "is a broken symbolic link"
+    if code in (errno.EACCES, errno.EPERM):
+        return "cannot be reached: permission denied"
+    if code == errno.ENOTDIR:
+        return "cannot be reached: a part of it is a file, not a folder"
+    if code == errno.ENAMETOOLONG:
+        return "cannot be reached: name too long"
+    if code == errno.ENOENT:
+        return "does not exist"
+    return f"cannot be reached: {os.strerror(code) if code else 'unknown error'}"
+
+
 def _size(n: int) -> str:
     return f"{n / 1e6:.1f} MB" if n >= 100_000 else f"{n} bytes"
 
@@ -77,10 +114,14 @@ def open_regular(path: str | os.PathLike[str], what: str = "file", *, max_bytes:
     try:
         fd = os.open(p, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
     except FileNotFoundError:
-        raise SceneError(f"{p}: no such file") from None
+        why = missing_reason(p) or "does not exist"
+        raise SceneError(f"{p}: no such file" if why == "does not exist" else f"{p}: {why}") from None
     except IsADirectoryError:
         raise SceneError(f"{p}: is a directory, not a {what}") from None
     except OSError as exc:
+        why = missing_reason(p)
+        if why is not None:  # a symlink loop, a folder on the way that cannot be searched, ...
+            raise SceneError(f"{p}: {why}") from None
         raise SceneError(f"{p}: cannot open the {what} ({exc.strerror or exc})") from None
     try:
         st = os.fstat(fd)

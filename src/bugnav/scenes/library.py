@@ -14,6 +14,7 @@ from importlib.resources.abc import Traversable
 from pathlib import Path
 
 from bugnav.errors import SceneError, did_you_mean
+from bugnav.io.files import missing_reason
 from bugnav.io.scene_file import load_scene, parse_scene_text
 from bugnav.world.scene import Scene
 
@@ -63,7 +64,12 @@ def resolve_scene(arg: str | os.PathLike[str] | Scene) -> Scene:
     if text in names:
         return load_builtin(text)
     if Path(text).exists():  # a directory, a device...
-        raise SceneError(f"{text}: not a scene file")
+        from bugnav.io.files import describe_mode
+
+        raise SceneError(f"{text}: is {describe_mode(os.stat(text).st_mode)}, not a scene file")
+    why = missing_reason(text)
+    if why is not None and why != "does not exist":  # a symlink loop, a broken link, ...: not "no such file"
+        raise SceneError(f"{text}: {why}")
     hint = did_you_mean(text, names)
     if hint:
         raise SceneError(f"{text}: no such scene file and no built-in scene of that name{hint}; built-in "

@@ -197,6 +197,13 @@ def load_file_scene(name: Any, folder: Folder):
 
     p = folder.resolve(name, "file")
     if not p.is_file():
+        from bugnav.io.files import describe_mode, missing_reason
+
+        why = missing_reason(p)
+        if why is None:  # a folder, a FIFO (never opened), ...
+            raise ApiError(404, f"{name}: is {describe_mode(p.stat().st_mode)}, not a scene file")
+        if why != "does not exist":  # a symlink loop, a broken link: say so, not "no such file"
+            raise ApiError(404, f"{name}: {why}")
         raise ApiError(404, f"{name}: no such scene file in the served folder")
     if p.stat().st_size > MAX_BODY:
         raise ApiError(413, f"{name}: file larger than {MAX_BODY} bytes")
