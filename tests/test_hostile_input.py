@@ -799,3 +799,23 @@ def test_a_file_without_read_permission_is_one_line_naming_it(tmp_path, monkeypa
     finally:
         scene.chmod(0o644)
         results.chmod(0o644)
+
+
+@needs_fifo
+def test_bench_on_a_folder_with_a_fifo_and_a_folder_named_like_scenes_warns_and_never_hangs(tmp_path):
+    d = tmp_path / "scenes"
+    d.mkdir()
+    (d / "ok.yaml").write_text(f"start: [0, 0]\ngoal: [10, 0]\nobstacles: [{SQUARE}]\n")
+    (d / "sub.yaml").mkdir()
+    os.mkfifo(d / "pipe.yaml")
+    out = tmp_path / "r.jsonl"
+    res = run_cli("bench", str(d), "-p", "bug2", "-j", "1", "--no-progress", "-o", str(out), timeout=120)
+    assert res.returncode == 0, res.stderr
+    notes = [line for line in res.stderr.splitlines() if "skipped" in line]
+    assert notes == [f"note: suite '{d}': skipped {d}/pipe.yaml: is a FIFO (named pipe), not a scene file "
+                     "(not opened)",
+                     f"note: suite '{d}': skipped {d}/sub.yaml: is a directory, not a scene file"], res.stderr
+    assert "1 runs planned" in res.stdout and len(out.read_text().splitlines()) == 1
+    (d / "ok.yaml").unlink()  # nothing left but the FIFO and the folder: one error line, exit 2
+    res = run_cli("bench", str(d), "-p", "bug2", "-o", str(tmp_path / "r2.jsonl"), timeout=120)
+    assert res.returncode == 2 and res.stderr.count("\n") == 1 and "skipped 2: " in res.stderr, res.stderr

@@ -68,6 +68,69 @@ def test_scene_file_suites(tmp_path):
         (d / "c.yaml").write_text("name: bad\nstart: [0, 0]\ngoal: [1, 1]\nobstacles:\n  - [[0, 0], [1, 0]]\n")
 
 
+def _within(fn, seconds=20.0):
+    """``fn()`` in a thread; fail instead of hanging (opening a FIFO for reading waits forever)."""
+    import threading
+
+    box = {}
+
+    def target():
+        try:
+            box["value"] = fn()
+        except BaseException as exc:  # noqa: BLE001 - handed to the test
+            box["error"] = exc
+
+    t = threading.Thread(target=target, daemon=True)
+    t.start()
+    t.join(seconds)
+    assert not t.is_alive(), "blocked (a FIFO opened?)"
+    if "error" in box:
+        raise box["error"]
+    return box["value"]
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="no FIFOs here")
+def test_a_folder_suite_names_every_entry_it_skips_and_never_opens_a_fifo(tmp_path):
+    """Entries named like scene files (or maps) that are not regular files are skipped with one note
+    each naming the entry and what it is (they were skipped silently): a folder, a FIFO (never
+    opened), a symlink loop, a broken link; the regular files are the suite."""
+    d = tmp_path / "scenes"
+    d.mkdir()
+    (d / "a.yaml").write_text("name: ay\nstart: [0, 0]\ngoal: [5, 5]\n")
+    (d / "folder.yaml").mkdir()
+    os.mkfifo(d / "pipe.json")
+    os.symlink(d / "loop2.yml", d / "loop1.yml")
+    os.symlink(d / "loop1.yml", d / "loop2.yml")
+    os.symlink(d / "nothing.yaml", d / "link.yaml")
+    (d / "notes.txt").mkdir()  # not named like a scene file: not mentioned
+    s = _within(lambda: resolve_suite(f"s=dir:{d}"))
+    assert [x.name for x in s.scenes] == ["ay"]
+    assert list(s.notes) == [
+        f"suite 's=dir:{d}': skipped {d}/folder.yaml: is a directory, not a scene file",
+        f"suite 's=dir:{d}': skipped {d}/link.yaml: is a broken symbolic link (to '{d}/nothing.yaml', which "
+        "does not exist)",
+        f"suite 's=dir:{d}': skipped {d}/loop1.yml: cannot be resolved: symlink loop",
+        f"suite 's=dir:{d}': skipped {d}/loop2.yml: cannot be resolved: symlink loop",
+        f"suite 's=dir:{d}': skipped {d}/pipe.json: is a FIFO (named pipe), not a scene file (not opened)",
+    ]
+    (d / "a.yaml").unlink()
+    with pytest.raises(SuiteError) as e:
+        _within(lambda: resolve_suite(str(d)))
+    assert str(e.value) == (f"suite '{d}': no scene files (*.yaml, *.yml, *.json) in {d} (skipped 5: "
+                            f"{d}/folder.yaml: is a directory, not a scene file ...)")
+    # a folder of MovingAI maps: the same
+    m = tmp_path / "maps"
+    m.mkdir()
+    (m / "m.map").write_text("type octile\nheight 3\nwidth 4\nmap\n....\n.@@.\n....\n")
+    (m / "m.map.scen").write_text("version 1\n0\tm.map\t4\t3\t0\t0\t3\t2\t3.0\n")
+    os.mkfifo(m / "p.map")
+    (m / "sub.map").mkdir()
+    s = _within(lambda: resolve_suite(f"movingai:{m}"))
+    assert len(s) == 1 and list(s.notes) == [
+        f"suite 'movingai:{m}': skipped {m}/p.map: is a FIFO (named pipe), not a map file (not opened)",
+        f"suite 'movingai:{m}': skipped {m}/sub.map: is a directory, not a map file"]
+
+
 @pytest.mark.parametrize("spec, message", [
     ("nope:x", "does not exist"),
     ("gen:", "needs a generator kind"),

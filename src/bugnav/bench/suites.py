@@ -33,7 +33,7 @@ from __future__ import annotations
 import json
 import os
 import re
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -295,11 +295,43 @@ def _generated(spec: str, kind: str, opts: dict[str, str]) -> list[SuiteScene]:
                        f"gen:{kind}") for i in range(count)]
 
 
-def _scene_files(spec: str, path: Path) -> list[SuiteScene]:
+def _folder_files(path: Path, wanted: Callable[[Path], bool],
+                  what: str = "scene file") -> tuple[list[Path], list[str]]:
+    """The regular files of the folder ``path`` that ``wanted`` (``*.yaml``, ``*.yml``, ``*.json``; or
+    ``*.map``), and ``"<entry>: <why>"`` for every other entry named like one: a folder, a FIFO, a
+    socket, a device (never opened: opening a FIFO waits for a writer forever), a symlink loop or a
+    broken link. Such an entry is skipped with a note saying which and why: a sweep of the rest goes
+    on, and nobody wonders where a scene went."""
+    import stat
+
+    from bugnav.io.files import describe_mode, missing_reason
+
+    files: list[Path] = []
+    skipped: list[str] = []
+    for p in sorted(path.iterdir()):
+        if not wanted(p):
+            continue
+        try:
+            mode = os.stat(p).st_mode  # follows a symlink; opens nothing
+        except OSError:
+            why = missing_reason(p) or "cannot be read"
+        else:
+            if stat.S_ISREG(mode):
+                files.append(p)
+                continue
+            why = f"is {describe_mode(mode)}, not a {what}" + ("" if stat.S_ISDIR(mode) else " (not opened)")
+        skipped.append(f"{p}: {why}")
+    return files, skipped
+
+
+def _scene_files(spec: str, path: Path) -> tuple[list[SuiteScene], list[str]]:
+    notes: list[str] = []
     if path.is_dir():
-        files = sorted(p for p in path.iterdir() if p.is_file() and p.suffix.lower() in SCENE_SUFFIXES)
+        files, skipped = _folder_files(path, lambda p: p.suffix.lower() in SCENE_SUFFIXES)
         if not files:
-            raise SuiteError(f"suite {spec!r}: no scene files (*.yaml, *.yml, *.json) in {path}")
+            more = f" (skipped {len(skipped)}: {skipped[0]}{' ...' if len(skipped) > 1 else ''})" if skipped else ""
+            raise SuiteError(f"suite {spec!r}: no scene files (*.yaml, *.yml, *.json) in {path}{more}")
+        notes = [f"suite {spec!r}: skipped {entry}" for entry in skipped]
     elif path.is_file():
         files = [path]
     elif path.exists():  # a FIFO, a socket, a device: never opened
@@ -321,7 +353,7 @@ def _scene_files(spec: str, path: Path) -> list[SuiteScene]:
     for f in files:  # named here, loaded (and validated) by the worker that runs it
         name = scene_file_name(f)
         out.append(SuiteScene(FileSource(name, absolute(f), f.stat().st_size), name, group))
-    return out
+    return out, notes
 
 
 def _movingai(spec: str, path_text: str, opts: dict[str, str],
@@ -348,8 +380,10 @@ def _movingai(spec: str, path_text: str, opts: dict[str, str],
             found = "not found" if why == "does not exist" else why
             return [], [f"suite {spec!r}: MovingAI data {path} {found}; its scenes are skipped{hint}"]
         raise SuiteError(f"suite {spec!r}: MovingAI map or folder {path} {why}{hint}")
+    notes: list[str] = []
     if path.is_dir():
-        maps = sorted(p for p in path.iterdir() if p.suffix == ".map")
+        maps, skipped = _folder_files(path, lambda p: p.suffix == ".map", "map file")
+        notes = [f"suite {spec!r}: skipped {entry}" for entry in skipped]
         if wanted:
             by_stem = {p.stem: p for p in maps}
             absent = [w for w in wanted if w not in by_stem]
@@ -368,7 +402,7 @@ def _movingai(spec: str, path_text: str, opts: dict[str, str],
         if scen is None:
             raise SuiteError(f"suite {spec!r}: no scenario file {m.name}.scen (or {m.stem}.scen) beside {m}")
         out += movingai_sources(m, scen, limit)
-    return out, []
+    return out, notes
 
 
 def movingai_sources(map_path: Path, scen_path: Path, limit: int) -> list[SuiteScene]:
@@ -467,7 +501,7 @@ def _build(spec: str, source: Source,
         path = _expand(arg, data_dir)
     except DataNotFound as exc:
         raise DataNotFound(f"suite {spec!r}: {exc}") from None
-    return _scene_files(spec, path), []
+    return _scene_files(spec, path)
 
 
 def resolve_suite(spec: str, data_dir: str | os.PathLike[str] | None = None) -> Suite:
