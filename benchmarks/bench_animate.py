@@ -22,13 +22,16 @@ commit before the streaming writer: ``--before a01a989``.
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import statistics
 import subprocess
 import sys
 import tempfile
+
+sys.path.insert(0, os.path.dirname(__file__))
+
+from common import ArgumentParser  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -83,7 +86,7 @@ def measure(module: str, out: str, frames: int, traced: bool) -> dict:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--max-frames", type=int, nargs="+", default=[60, 600])
     ap.add_argument("--repeat", type=int, default=1, help="untraced runs per cell (median wall time)")
     ap.add_argument("--formats", nargs="+", default=["gif", "mp4"])

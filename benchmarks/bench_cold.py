@@ -12,7 +12,6 @@ the run); ``second run()`` is the same call again in the same process (warm).
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import statistics
@@ -23,7 +22,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(__file__))
 
-from common import positive_int, table  # noqa: E402
+from common import ArgumentParser, positive_int, table  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -56,7 +55,7 @@ def child(scene: str, planner: str, env=None) -> dict:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--processes", type=positive_int, default=3, help="fresh processes per case (median reported)")
     ap.add_argument("--compile", action="store_true", help="also compile every kernel into an empty cache")
     args = ap.parse_args()

@@ -17,14 +17,13 @@ the load average before and after; read the ratio against it.
 
 from __future__ import annotations
 
-import argparse
 import os
 import statistics
 import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
-from common import positive_int, table  # noqa: E402
+from common import ArgumentParser, positive_int, table  # noqa: E402
 
 CHILD = r"""
 import random, sys, time
@@ -68,7 +67,7 @@ def load() -> str:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--procs", type=int, default=2, help="processes run together (default 2)")
     ap.add_argument("--work", type=float, default=1e7, help="loop iterations per process (default 1e7)")
     ap.add_argument("--repeat", type=positive_int, default=5, help="rounds (default 5)")

@@ -9,7 +9,6 @@ Needs the shared data folder (``$BUGNAV_DATA`` or ``<project>/../shared/data``) 
 
 from __future__ import annotations
 
-import argparse
 import os
 import sys
 
@@ -17,7 +16,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
 
-from common import data_dir, median_time, positive_int, table  # noqa: E402
+from common import ArgumentParser, data_dir, median_time, positive_int, table  # noqa: E402
 
 from bugnav.io import movingai, rosmap  # noqa: E402
 from bugnav.io.grid import grid_to_obstacles  # noqa: E402
@@ -73,7 +72,7 @@ def generator_rows(n: int, ratio: int) -> list[list]:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=positive_int, default=5, help="timing repeats (median reported)")
     ap.add_argument("--gen", type=int, default=20, help="scenes per generator for the speed column")
     ap.add_argument("--ratio", type=int, default=0, help="scenes per generator for mean L*/D (0: skip)")

@@ -21,7 +21,6 @@
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import os
@@ -40,7 +39,7 @@ from bugnav.optimal import prepare_shortest_paths, shortest_path
 from bugnav.world.scene import Obstacle, Scene
 
 sys.path.insert(0, os.path.dirname(__file__))
-from common import data_dir  # noqa: E402
+from common import ArgumentParser, data_dir  # noqa: E402
 
 
 def random_convex_scene(n: int, seed: int, circles: bool = False) -> Scene:
@@ -246,7 +245,7 @@ def bench_maps(names: list[str], n_queries: int, runs: int, full: bool, check: i
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=7)
     ap.add_argument("--sizes", type=int, nargs="+", default=[25, 100, 400])
     ap.add_argument("--circle-sizes", type=int, nargs="*", default=[100])

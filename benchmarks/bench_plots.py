@@ -11,7 +11,6 @@ and are left out without it; the polygon-field rows need nothing.
 
 from __future__ import annotations
 
-import argparse
 import os
 import sys
 import tempfile
@@ -20,7 +19,7 @@ from pathlib import Path
 
 sys.path.insert(0, os.path.dirname(__file__))
 
-from common import median_time, polygon_field, positive_int, table  # noqa: E402
+from common import ArgumentParser, median_time, polygon_field, positive_int, table  # noqa: E402
 
 import bugnav  # noqa: E402
 from bugnav.scenes.library import load_builtin  # noqa: E402
@@ -69,7 +68,7 @@ def big_scenes() -> list:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=positive_int, default=3)
     args = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="bench-plots-")

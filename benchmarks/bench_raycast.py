@@ -17,12 +17,18 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import statistics
+import sys
 import time
 
 import numpy as np
 
 from bugnav.geometry.raycast import RayCaster, scan_angles, warm_up
+
+sys.path.insert(0, os.path.dirname(__file__))
+
+from common import ArgumentParser  # noqa: E402
 
 
 def random_field(n_edges: int, fill: float, seed: int) -> tuple[np.ndarray, np.ndarray, float]:
@@ -72,7 +78,7 @@ def rays_per_second(rc: RayCaster, origins: np.ndarray, angles: np.ndarray, back
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--edges", type=int, nargs="+", default=[1000, 4000, 40000])
     ap.add_argument("--origins", type=int, default=1000)
     ap.add_argument("--numpy-origins", type=int, default=40)

@@ -19,7 +19,6 @@ time and peak resident memory (from ``wait4``, through a small launcher process)
 
 from __future__ import annotations
 
-import argparse
 import math
 import os
 import statistics
@@ -33,7 +32,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
 
-from common import table  # noqa: E402
+from common import ArgumentParser, table  # noqa: E402
 
 from bugnav.io.grid import grid_to_obstacles  # noqa: E402
 from bugnav.world import validate as V  # noqa: E402
@@ -182,7 +181,7 @@ def import_rows(runs: int, sides: list[int], png_side: int) -> list[list]:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--runs", type=int, default=3)
     ap.add_argument("--max-n", type=int, default=1_000_000, help="largest vertex count validated")
     ap.add_argument("--skip-import", action="store_true")

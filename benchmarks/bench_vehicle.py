@@ -13,9 +13,10 @@ compiles the numba kernels first. A second table breaks a step into its parts (m
 
 from __future__ import annotations
 
-import argparse
 import math
+import os
 import statistics
+import sys
 import time
 
 import numpy as np
@@ -29,6 +30,10 @@ from bugnav.sim.run import run
 from bugnav.sim.vehicle import DEFAULT_LIDAR
 from bugnav.world.scene import Obstacle, Scene
 from bugnav.world.world import World
+
+sys.path.insert(0, os.path.dirname(__file__))
+
+from common import ArgumentParser  # noqa: E402
 
 TARGET = 2000.0  # control steps per second (issue 4, section 5)
 
@@ -64,7 +69,7 @@ def _median_time(fn, n: int) -> float:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args()
     sc = thousand_edge_scene()

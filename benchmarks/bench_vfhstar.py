@@ -11,7 +11,6 @@ a fresh process with an empty numba cache directory, so that it compiles everyth
 
 from __future__ import annotations
 
-import argparse
 import os
 import statistics
 import subprocess
@@ -21,6 +20,10 @@ import time
 
 from bugnav.sim.run import run
 from bugnav.world.scene import Scene
+
+sys.path.insert(0, os.path.dirname(__file__))
+
+from common import ArgumentParser  # noqa: E402
 
 SCENES = {"box": Scene((0, 0), (6, 0), [[(2.5, -1), (3.5, -1), (3.5, 1), (2.5, 1)]], name="box"),
           "mbug_env4": "mbug_env4", "mbug_env5": "mbug_env5"}
@@ -41,7 +44,7 @@ def cold(planner: str) -> tuple[float, float]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--no-cold", action="store_true")
     args = ap.parse_args(argv)

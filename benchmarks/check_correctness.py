@@ -25,7 +25,7 @@ sys.path.insert(0, os.path.dirname(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 
 import shapely  # noqa: E402
-from common import parallel_counts, table  # noqa: E402
+from common import ArgumentParser, parallel_counts, table  # noqa: E402
 
 import bugnav  # noqa: E402
 from bugnav.planners.registry import POINT, default_registry  # noqa: E402
@@ -130,9 +130,7 @@ def _check_adversarial(seeds: list[int]) -> tuple[Counter, list[str]]:
 
 
 def main() -> None:
-    import argparse
-
-    ap = argparse.ArgumentParser(description="Random (or adversarial) scenes x every complete point planner.")
+    ap = ArgumentParser(description="Random (or adversarial) scenes x every complete point planner.")
     ap.add_argument("n", nargs="?", type=int, default=1000, help="number of scenes (default 1000)")
     ap.add_argument("family", nargs="?", choices=["random", "adversarial"], default="random")
     args = ap.parse_args()

@@ -25,14 +25,13 @@ room, the same obstacles seen the other way round; names get ``-mirror`` etc.).
 
 from __future__ import annotations
 
-import argparse
 import os
 import sys
 from collections import Counter
 
 sys.path.insert(0, os.path.dirname(__file__))
 
-from common import parallel_counts, table  # noqa: E402
+from common import ArgumentParser, parallel_counts, table  # noqa: E402
 
 import bugnav  # noqa: E402
 from bugnav.planners.registry import default_registry  # noqa: E402
@@ -104,7 +103,7 @@ def _scene(kind: str, seed: int, i: int):
 
 
 def main(argv: list[str] | None = None) -> None:
-    ap = argparse.ArgumentParser(description=" ".join(__doc__.split("\n\n")[0].split()))
+    ap = ArgumentParser(description=" ".join(__doc__.split("\n\n")[0].split()))
     ap.add_argument("--count", type=int, default=300, help="scenes per family (default 300)")
     ap.add_argument("--planners", default="mbug",
                     help="comma-separated vehicle planners (default mbug; e.g. " + ",".join(VEHICLE_PLANNERS) + ")")

@@ -21,7 +21,7 @@ sys.path.insert(0, os.path.dirname(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 
 import numpy as np  # noqa: E402
-from common import parallel_counts, table  # noqa: E402
+from common import ArgumentParser, parallel_counts, table  # noqa: E402
 
 import bugnav  # noqa: E402
 from bugnav.world.scene import Obstacle, Scene  # noqa: E402
@@ -90,9 +90,7 @@ def _check(seeds: list[int]) -> tuple[Counter, list[str]]:
 
 
 def main() -> None:
-    import argparse
-
-    ap = argparse.ArgumentParser(description="Walled-in starts and goals, with copies, x every point planner.")
+    ap = ArgumentParser(description="Walled-in starts and goals, with copies, x every point planner.")
     ap.add_argument("n", nargs="?", type=int, default=100, help="number of scenes (default 100)")
     n = ap.parse_args().n
     if n < 1:  # -1 printed an empty table and exit 0, as if all was well

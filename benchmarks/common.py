@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import math
 import statistics
 import time
@@ -11,6 +12,16 @@ from pathlib import Path
 import numpy as np
 
 from bugnav.world.scene import Obstacle, Scene
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    """argparse with the project's usage errors: one line, ``prog: error: MESSAGE (see prog --help)``,
+    exit code 2 (argparse prints the usage block first: two lines or more). Subcommand parsers made by
+    ``add_subparsers`` are of this class too."""
+
+    def error(self, message: str):  # type: ignore[override]
+        text = " ".join(str(message).split())
+        self.exit(2, f"{self.prog}: error: {text} (see {self.prog} --help)\n")
 
 
 def data_dir() -> Path:

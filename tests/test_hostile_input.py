@@ -819,3 +819,46 @@ def test_bench_on_a_folder_with_a_fifo_and_a_folder_named_like_scenes_warns_and_
     (d / "ok.yaml").unlink()  # nothing left but the FIFO and the folder: one error line, exit 2
     res = run_cli("bench", str(d), "-p", "bug2", "-o", str(tmp_path / "r2.jsonl"), timeout=120)
     assert res.returncode == 2 and res.stderr.count("\n") == 1 and "skipped 2: " in res.stderr, res.stderr
+
+
+# the scripts of benchmarks/ whose parser is benchmarks/common.ArgumentParser (bench_core.py and
+# bench_sweep.py are the lead's: their usage errors end in the same line, after argparse's usage)
+ONE_LINE_SCRIPTS = ["bench_animate.py", "bench_cold.py", "bench_cores.py", "bench_maps.py", "bench_optimal.py",
+                    "bench_peer_maps.py", "bench_plots.py", "bench_raycast.py", "bench_validate.py",
+                    "bench_vehicle.py", "bench_vfhstar.py", "check_correctness.py", "check_vehicle_families.py",
+                    "check_walled.py", "experiment_mbug_doc.py"]
+
+_USAGE_PROBE = r"""
+import contextlib, io, json, runpy, sys
+out = []
+for script, args in json.loads(sys.argv[1]):
+    err = io.StringIO()
+    sys.argv = [script, *args]
+    code = None
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        try:
+            runpy.run_path(script, run_name="__main__")
+        except SystemExit as exc:
+            code = exc.code
+    out.append([code, err.getvalue()])
+print(json.dumps(out))
+"""
+
+
+def test_every_owned_benchmark_script_s_usage_error_is_one_line():
+    """A usage error of a benchmark script is one line, `prog: error: ... (see prog --help)`, exit 2:
+    an unknown option, a missing value, a bad value of a typed option, the script's own ap.error()."""
+    import json
+
+    cases = [(s, ["--nosuch-option"]) for s in ONE_LINE_SCRIPTS]
+    cases += [(s, a) for s, a, _ in CASES if s in ONE_LINE_SCRIPTS]
+    cases += [("check_correctness.py", ["0"]), ("check_walled.py", ["-5"]), ("bench_cold.py", ["--processes"]),
+              ("bench_vehicle.py", ["--nosuch", "--other"])]
+    probe = subprocess.run([sys.executable, "-c", _USAGE_PROBE,
+                            json.dumps([[str(BENCH / s), a] for s, a in cases])],
+                           capture_output=True, text=True, timeout=300, cwd=str(BENCH))
+    assert probe.returncode == 0, probe.stderr
+    for (script, args), (code, err) in zip(cases, json.loads(probe.stdout), strict=True):
+        assert code == 2, (script, args, code, err)
+        assert err.count("\n") == 1 and "Traceback" not in err, (script, args, err)
+        assert err.startswith(f"{script}: error: ") and err.endswith(f" (see {script} --help)\n"), (script, err)
