@@ -85,7 +85,14 @@ def _one_error_line(res, *words):
 @pytest.mark.parametrize("args, words", [
     (["run", "block"], ["bugnav run: missing option '--planner' / '-p'", "bugnav run -h"]),
     (["run"], ["bugnav run: missing argument 'SCENE'"]),
-    (["run", "block", "-p"], ["'-p' requires an argument"]),
+    (["run", "block", "-p"], ["bugnav run: option '-p' requires an argument (bugnav run -h for help)"]),
+    (["suites", "--out"], ["bugnav suites: option '--out' requires an argument (bugnav suites -h for help)"]),
+    (["import", "ros", "m.yaml", "--start"], ["bugnav import ros: option '--start' requires 2 arguments"]),
+    (["bench", "smoke", "-o", "{tmp}/r.jsonl", "-p"], ["bugnav bench: option '-p' requires an argument"]),
+    (["rn", "block"], ["bugnav: no such command 'rn'. Did you mean 'run'?"]),
+    (["import", "rosmap"], ["bugnav import: no such command 'rosmap'"]),
+    (["experiment", "mbugg"], ["bugnav experiment: no such command 'mbugg'"]),
+    (["run", "block", "-p", "bug2", "--direction"], ["bugnav run: option '--direction' requires an argument"]),
     (["run", "block", "-p", "bug2", "--colour", "red"], ["no such option: --colour"]),
     (["generate", "maze", "--count", "x", "-o", "{tmp}/g"], ["'--count'", "expected an integer, got 'x'"]),
     (["generate", "maze"], ["bugnav generate: missing option '--out'"]),
@@ -99,7 +106,12 @@ def _one_error_line(res, *words):
     (["nosuch"], ["no such command 'nosuch'"]),
 ])
 def test_usage_errors_are_one_error_line_and_exit_2(tmp_path, args, words):
-    _one_error_line(_invoke(*[a.format(tmp=tmp_path) for a in args]), *words)
+    import re
+
+    line = _one_error_line(_invoke(*[a.format(tmp=tmp_path) for a in args]), *words)
+    # every usage error names its command and where its help is (an option missing its value did not)
+    m = re.fullmatch(r"error: (bugnav(?: [a-z]+)*): .+ \((bugnav(?: [a-z]+)*) -h for help\)", line)
+    assert m and m.group(1) == m.group(2), line
 
 
 def test_usage_errors_through_the_installed_entry_point(tmp_path):

@@ -61,9 +61,10 @@ _CLICK_ERRORS = tuple(m.ClickException for m in _CX if hasattr(m, "ClickExceptio
 _ABORT = tuple(m.Abort for m in _CX if hasattr(m, "Abort")) or (KeyboardInterrupt,)
 
 
-def usage_line(exc: Any) -> str:
+def usage_line(exc: Any, command_path: str | None = None) -> str:
     """One line for a click usage error: ``error: bugnav run: missing option '--planner' / '-p'
-    (bugnav run -h for help)``."""
+    (bugnav run -h for help)``. ``command_path``: the command's path when the error carries no context
+    (click's parser raises "option '-p' requires an argument" without one)."""
     msg = " ".join(exc.format_message().split())
     cause = exc.__cause__
     if cause is not None and callable(getattr(cause, "errors", None)):  # typer's pydantic coercion
@@ -79,8 +80,9 @@ def usage_line(exc: Any) -> str:
     msg = msg[:1].lower() + msg[1:]
     msg = msg.rstrip(".")
     ctx = getattr(exc, "ctx", None)
-    if ctx is not None:
-        return f"error: {ctx.command_path}: {msg} ({ctx.command_path} -h for help)"
+    path = ctx.command_path if ctx is not None else command_path
+    if path:
+        return f"error: {path}: {msg} ({path} -h for help)"
     return f"error: {msg}"
 
 
@@ -100,7 +102,8 @@ class BugnavGroup(TyperGroup):
         except _NO_ARGS:  # `bugnav`, `bugnav import`: the help is printed
             sys.exit(EXIT_USAGE)
         except _CLICK_ERRORS as exc:  # UsageError, BadParameter, FileError, ...
-            typer.echo(usage_line(exc), err=True)
+            argv = list(sys.argv[1:] if args is None else args)
+            typer.echo(usage_line(exc, self._command_path(prog_name, argv)), err=True)
             sys.exit(EXIT_USAGE)
         except _ABORT:  # an aborted prompt; there are none today
             typer.echo("error: aborted", err=True)
@@ -108,6 +111,21 @@ class BugnavGroup(TyperGroup):
         except BrokenPipeError:
             _quiet_broken_pipe()
         sys.exit(rv if isinstance(rv, int) and not isinstance(rv, bool) else 0)
+
+
+    def _command_path(self, prog_name: str, args: Sequence[str]) -> str:
+        """``bugnav import ros`` for ``import ros x.yaml --start``: the (sub)commands named in ``args``."""
+        path, cmd = [prog_name], self
+        for a in args:
+            sub = getattr(cmd, "commands", None)
+            if sub is None:
+                break
+            if a in sub:
+                path.append(a)
+                cmd = sub[a]
+            elif not a.startswith("-"):
+                break
+        return " ".join(path)
 
 
 app = typer.Typer(
