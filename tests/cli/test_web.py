@@ -38,3 +38,34 @@ def test_serve_on_a_port_in_use_is_one_line(tmp_path):
         res = CliRunner().invoke(cli_app, ["serve", "--port", str(port), "--root", str(tmp_path)])
     assert res.exit_code == 2
     assert res.output.strip() == f"error: --host 127.0.0.1 --port {port}: cannot listen there (Address already in use)"
+
+
+def test_report_viewers_name_a_record_they_cannot_show_and_show_the_rest(tmp_path):
+    """A hand-edited record (params not an object or not the planner's, a path of strings or NaN, an
+    unknown planner) made `bugnav report` fail with a bare 'error: could not convert string to float'
+    naming nothing; now each is a note naming the file, the run and the reason, and the good runs of
+    the same scene are shown."""
+    import html
+
+    from tests.cli.invoke import _cli
+
+    base = {"v": 1, "key": "k", "suite": "builtin", "scene": "block", "group": "builtin", "scene_index": 0,
+            "planner": "bug2", "label": "bug2", "robot": "point", "complete": True,
+            "params": {"direction": "left"}, "outcome": "reached", "path_length": 10.0, "wall_time": 0.001,
+            "reachable": True, "optimal_length": 9.0, "ratio": 1.1, "bound": 20.0}
+    bad = {"b1": {"params": "direction=left"}, "b2": {"params": {"direction": "up"}},
+           "b3": {"path": [[0, "x"], [1, 1]]}, "b4": {"path": [["nan", 0], [1, 1]]}, "b5": {"planner": "nosuch"}}
+    recs = [base] + [{**base, **v, "key": k, "label": k} for k, v in bad.items()]
+    p = tmp_path / "r.jsonl"
+    p.write_text("".join(json.dumps(r) + "\n" for r in recs))
+    res = _cli("report", p, "-o", tmp_path / "rep", "--no-charts")
+    assert res.exit_code == 0, res.output
+    index = html.unescape((tmp_path / "rep" / "index.html").read_text())
+    for label, why in (("b1", "'params' must be an object, got str"),
+                       ("b2", "planner bug2: local direction must be 'left' or 'right', not 'up'"),
+                       ("b3", "could not convert string to float: 'x'"),
+                       ("b4", "Out of range float values are not JSON compliant"),
+                       ("b5", "unknown planner 'nosuch'")):
+        assert f"r.jsonl: builtin/block {label}: not shown ({why}" in index, label
+    viewer = (tmp_path / "rep" / "viewers" / "block.html").read_text()
+    assert '"label":"bug2' in viewer and '"b1' not in viewer  # the good run is there, the bad ones not

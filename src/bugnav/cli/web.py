@@ -150,10 +150,12 @@ def report_viewers(results_path: str | os.PathLike[str], out: str | os.PathLike[
     the records (the shortest path itself is not drawn). A scene is found again
     from its suite spec; a suite whose scenes cannot be rebuilt is listed with the reason.
     """
+    import json
+
     import bugnav
-    from bugnav.bench.results import read_results
+    from bugnav.bench.results import display_text, read_results
     from bugnav.bench.suites import resolve_suite
-    from bugnav.viz.viewer import write_viewers
+    from bugnav.viz.viewer import run_data, write_viewers
 
     rf = read_results(results_path)
     order: list[tuple[str, str]] = []
@@ -184,18 +186,29 @@ def report_viewers(results_path: str | os.PathLike[str], out: str | os.PathLike[
         runs = []
         missing = 0
         for r in recs[(suite, scene_name)]:
-            if r.get("path"):
-                d = dict(r)
-                d["planner"] = r.get("result_planner", r.get("planner"))
-                runs.append(d)
-            elif r.get("robot") != "vehicle" and not r.get("error"):
-                params = dict(r.get("params") or {})
-                direction = params.pop("direction", None)
-                res = bugnav.run(sc, str(r.get("planner")), direction=direction, **params)
-                res.optimal_length, res.ratio = r.get("optimal_length"), r.get("ratio")  # as the sweep found
-                runs.append(res)
-            else:
-                missing += 1
+            try:
+                if r.get("path"):
+                    d = dict(r)
+                    d["planner"] = r.get("result_planner", r.get("planner"))
+                    # a recorded path is data from the file: drawn only if the viewer can take it
+                    json.dumps(run_data(d), allow_nan=False)
+                    runs.append(d)
+                elif r.get("robot") != "vehicle" and not r.get("error"):
+                    raw = r.get("params") or {}
+                    if not isinstance(raw, dict):
+                        raise ValueError(f"'params' must be an object, got {type(raw).__name__}")
+                    params = dict(raw)
+                    direction = params.pop("direction", None)
+                    res = bugnav.run(sc, str(r.get("planner")), direction=direction, **params)
+                    res.optimal_length, res.ratio = r.get("optimal_length"), r.get("ratio")  # as the sweep found
+                    runs.append(res)
+                else:
+                    missing += 1
+            except (BugnavError, ValueError, TypeError, KeyError, IndexError, AttributeError) as exc:
+                # a record that cannot be shown (edited by hand, from another version): named, not fatal
+                why = " ".join(str(exc).split()) or type(exc).__name__
+                notes.append(display_text(f"{Path(results_path).name}: {label} {r.get('label') or r.get('planner')}: "
+                                          f"not shown ({why})"))
         if missing:
             notes.append(f"{label}: {missing} run(s) without a recorded path not shown (a vehicle run needs "
                          "bench --keep-paths; a run that raised has no path)")
