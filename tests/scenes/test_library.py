@@ -232,6 +232,24 @@ def test_resolve_scene_file_then_builtin_then_error(tmp_path, monkeypatch):
         resolve_scene("d.yaml")
 
 
+def test_a_missing_scene_file_names_the_close_one_beside_it(tmp_path, monkeypatch):
+    """`my_scene.yml` for `my_scene.yaml` (a newcomer's typo) names the file that is there; a name
+    close to nothing keeps the built-in list; a folder that cannot be listed is no hint."""
+    (tmp_path / "my_scene.yaml").write_text("start: [0, 0]\ngoal: [1, 0]\n")
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "sub" / "maze-s1-000.yaml").write_text("start: [0, 0]\ngoal: [1, 0]\n")
+    monkeypatch.chdir(tmp_path)
+    for typo, near in (("my_scene.yml", "my_scene.yaml"), ("my_scen.yaml", "my_scene.yaml"),
+                       ("sub/maze-s1-00.yaml", "sub/maze-s1-000.yaml"),
+                       (str(tmp_path / "my_scene.yam"), str(tmp_path / "my_scene.yaml"))):
+        with pytest.raises(SceneError) as e:
+            resolve_scene(typo)
+        assert str(e.value) == f"{typo}: no such scene file (did you mean '{near}'?)"
+    for far in ("other.yaml", "nowhere/my_scene.yml", "spirl"):
+        with pytest.raises(SceneError, match="no such scene file and no built-in scene of that name"):
+            resolve_scene(far)
+
+
 def test_builtin_files_load_through_load_scene_too():
     folder = resources.files("bugnav.scenes").joinpath("library")
     with resources.as_file(folder.joinpath("block.yaml")) as path:

@@ -48,6 +48,27 @@ def builtin_scenes() -> list[Scene]:
     return [load_builtin(n) for n in builtin_names()]
 
 
+def _near_file(text: str, limit: int = 2000) -> str | None:
+    """A scene file in the folder of ``text`` whose name is close to it (``my_scene.yml`` ->
+    ``my_scene.yaml``), as a path spelled like ``text``; None if there is none or the folder cannot be
+    listed. Only names are compared (at most ``limit`` entries; nothing is opened)."""
+    import itertools
+
+    p = Path(text)
+    folder = p.parent
+    try:
+        with os.scandir(folder) as it:
+            entries = [e.name for e in itertools.islice(it, limit)
+                       if e.name.lower().endswith((".yaml", ".yml", ".json")) and e.name != p.name]
+    except OSError:
+        return None
+    hint = did_you_mean(p.name, entries, cutoff=0.8)
+    if not hint:
+        return None
+    name = hint.split("'")[1]
+    return name if str(folder) in ("", ".") and not text.startswith("./") else str(folder / name)
+
+
 def resolve_scene(arg: str | os.PathLike[str] | Scene) -> Scene:
     """A Scene (returned as is), a path to an existing scene file (YAML or JSON; or a map scene file
     referencing a ROS map_server map or a MovingAI map, see docs/maps.md), or a built-in scene name.
@@ -70,6 +91,9 @@ def resolve_scene(arg: str | os.PathLike[str] | Scene) -> Scene:
     why = missing_reason(text)
     if why is not None and why != "does not exist":  # a symlink loop, a broken link, ...: not "no such file"
         raise SceneError(f"{text}: {why}")
+    near = _near_file(text)
+    if near:  # `my_scene.yml` for `my_scene.yaml`: the file beside it, before any built-in name
+        raise SceneError(f"{text}: no such scene file (did you mean '{near}'?)")
     hint = did_you_mean(text, names)
     if hint:
         raise SceneError(f"{text}: no such scene file and no built-in scene of that name{hint}; built-in "
