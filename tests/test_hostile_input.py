@@ -340,6 +340,9 @@ def test_fifo_on_the_command_line_exits_2_without_hanging(tmp_path):
         assert res.stderr.startswith("error: ") and "Traceback" not in res.stderr, res.stderr
     with pytest.raises(suites.SuiteError, match="is a FIFO"):
         suites.resolve_suite(str(fifo))
+    # a FIFO as the results file of `bugnav report` was 'No such file'
+    res = _cli("report", fifo, "-o", tmp_path / "rep")
+    assert res.exit_code == 2 and res.stderr == f"error: {fifo}: is a FIFO (named pipe), not a results file\n"
 
 
 # ----------------------------------------------------------------------------- the Python API
