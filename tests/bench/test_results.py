@@ -72,6 +72,14 @@ def test_reader_skips_and_reports_malformed_lines(tmp_path):
     rf = R.read_results(p)
     assert rf.records == [] and len(rf.malformed) == 2
     assert R.read_results(tmp_path / "absent.jsonl").records == []
+    # JSON the parser gives up on with another error than a syntax error: a line nested deeper than
+    # the stack (RecursionError: it crashed `bugnav report` with a traceback), an integer of 5000 digits
+    p.write_text("[" * 100000 + "]" * 100000 + "\n" + '{"key": "k", "a": ' + "1" * 5000 + "}\n" + good[0] + "\n")
+    rf = R.read_results(p)
+    assert [r["key"] for r in rf.records] == ["k0"]
+    assert rf.malformed == [(1, "not JSON that can be read (nested too deeply)"),
+                            (2, "not JSON that can be read (Exceeds the limit (4300 digits) for integer string "
+                                "conversion)")]
 
 
 def _record(key, scene, suite="s", planner="bug2", outcome="reached"):

@@ -263,6 +263,10 @@ def _parse_line(raw: bytes, complete: bool = True) -> tuple[dict[str, Any] | Non
         obj = json.loads(text)
     except json.JSONDecodeError as exc:
         return None, f"not JSON ({exc.msg} at column {exc.colno})"
+    except RecursionError:  # [[[[... nested deeper than the interpreter's stack
+        return None, "not JSON that can be read (nested too deeply)"
+    except ValueError as exc:  # an integer of more than 4300 digits, ...
+        return None, f"not JSON that can be read ({' '.join(str(exc).split(':')[0].split())[:100]})"
     if not isinstance(obj, dict):
         return None, "not a JSON object"
     key = obj.get("key")
