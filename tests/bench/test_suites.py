@@ -150,3 +150,11 @@ def test_bad_suite_specs(tmp_path, spec, message):
     (tmp_path / "m.map.scen").write_text("version 1\n0\tm.map\t2\t1\t0\t0\t1\t0\t1\n")
     with pytest.raises(SuiteError, match=message.replace("(", r"\(").replace(")", r"\)")):
         resolve_suite(spec.format(tmp=tmp_path))
+
+
+def test_a_generator_option_nested_deeper_than_the_stack_is_a_suite_error():
+    """`gen:maze:rows=[[[[...` (50 000 deep) was a RecursionError traceback from the option parser."""
+    deep = "[" * 50000 + "]" * 50000
+    with pytest.raises(SuiteError, match=r"^suite 'gen:maze:rows=\[\[\[") as e:
+        resolve_suite(f"gen:maze:rows={deep}")
+    assert "\n" not in str(e.value)

@@ -224,7 +224,7 @@ def _expand(path: str, data_dir: str | os.PathLike[str] | None = None) -> Path:
 def _value(text: str) -> Any:
     try:
         return json.loads(text)
-    except ValueError:
+    except (ValueError, RecursionError):  # not JSON (or nested deeper than the stack): the text itself
         return text
 
 
