@@ -725,6 +725,7 @@ def _path_commands(p, tmp_path):
         ("import", ["import", "movingai", p, "-o", out / "m"]),
         ("import", ["import", "ros", p, "--start", "0", "0", "--goal", "1", "1", "-o", out / "o.yaml"]),
         ("report", ["report", p, "-o", out / "rep"]),
+        ("serve", ["serve", p, "--port", "1"]),  # refused before it binds (port 1 would fail anyway)
     ]
 
 

@@ -650,6 +650,11 @@ def _initial_scene(scene: str, folder: Folder) -> dict[str, Any]:
     p = Path(scene)
     if not p.exists() and scene in builtin_names():
         return scene_payload(load_builtin(scene))
+    from bugnav.io.files import missing_reason
+
+    why = missing_reason(p)
+    if why is not None and why != "does not exist":  # a symlink loop, a broken link: named as given
+        raise BugnavError(f"{scene}: {why}")
     try:
         rel = folder.relative(Path(os.path.realpath(p)))
     except ValueError:
