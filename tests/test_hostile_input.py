@@ -725,7 +725,7 @@ def _path_commands(p, tmp_path):
         ("import", ["import", "movingai", p, "-o", out / "m"]),
         ("import", ["import", "ros", p, "--start", "0", "0", "--goal", "1", "1", "-o", out / "o.yaml"]),
         ("report", ["report", p, "-o", out / "rep"]),
-        ("serve", ["serve", p, "--port", "1"]),  # refused before it binds (port 1 would fail anyway)
+        ("serve", ["serve", p, "--root", tmp_path, "--port", "1"]),  # refused before it binds
     ]
 
 
@@ -754,7 +754,8 @@ def test_every_path_taking_command_says_what_is_wrong_with_the_path(tmp_path, ki
         res = _cli(*argv)
         assert res.exit_code == 2, (argv, res.output)
         assert res.stderr.count("\n") == 1 and res.stderr.startswith("error: "), (argv, res.stderr)
-        assert want.get(key, want["*"]) in res.stderr and str(p) in res.stderr, (argv, res.stderr)
+        shown = p.name if key == "serve" else str(p)  # serve names a file by its path in the served folder
+        assert want.get(key, want["*"]) in res.stderr and shown in res.stderr, (argv, res.stderr)
         assert "does not exist" not in res.stderr.replace("which does not exist", ""), (argv, res.stderr)
         assert not (tmp_path / "out").exists() or not any((tmp_path / "out").rglob("*.*")), argv
 
