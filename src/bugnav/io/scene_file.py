@@ -379,6 +379,8 @@ def _json_no_duplicates(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
 def _decode(raw: bytes, source: str) -> str:
     if not raw.strip():
         raise SceneError(f"{source}: empty file")
+    if raw[:2] in (b"\xff\xfe", b"\xfe\xff"):  # a UTF-16 byte-order mark (Windows' "Unicode" text)
+        raise SceneError(f"{source}: UTF-16 text; a scene file is UTF-8 (save it as UTF-8)")
     nul = raw.find(b"\x00")
     if nul >= 0:
         raise SceneError(f"{source}: binary file (NUL byte at offset {nul}), not a YAML or JSON scene")
