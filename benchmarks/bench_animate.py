@@ -31,7 +31,7 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(__file__))
 
-from common import ArgumentParser  # noqa: E402
+from common import ArgumentParser, positive_int  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -87,8 +87,8 @@ def measure(module: str, out: str, frames: int, traced: bool) -> dict:
 
 def main() -> None:
     ap = ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--max-frames", type=int, nargs="+", default=[60, 600])
-    ap.add_argument("--repeat", type=int, default=1, help="untraced runs per cell (median wall time)")
+    ap.add_argument("--max-frames", type=positive_int, nargs="+", default=[60, 600])
+    ap.add_argument("--repeat", type=positive_int, default=1, help="untraced runs per cell (median wall time)")
     ap.add_argument("--formats", nargs="+", default=["gif", "mp4"])
     ap.add_argument("--before", default=None, help="also measure the animate module of this git revision")
     args = ap.parse_args()

@@ -23,7 +23,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
-from common import ArgumentParser, positive_int, table  # noqa: E402
+from common import ArgumentParser, nonneg_float, positive_float, positive_int, table  # noqa: E402
 
 CHILD = r"""
 import random, sys, time
@@ -68,10 +68,10 @@ def load() -> str:
 
 def main() -> None:
     ap = ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--procs", type=int, default=2, help="processes run together (default 2)")
-    ap.add_argument("--work", type=float, default=1e7, help="loop iterations per process (default 1e7)")
+    ap.add_argument("--procs", type=positive_int, default=2, help="processes run together (default 2)")
+    ap.add_argument("--work", type=positive_float, default=1e7, help="loop iterations per process (default 1e7)")
     ap.add_argument("--repeat", type=positive_int, default=5, help="rounds (default 5)")
-    ap.add_argument("--memory", type=float, default=0.0, metavar="MB",
+    ap.add_argument("--memory", type=nonneg_float, default=0.0, metavar="MB",
                     help="instead of a register-bound loop, a random walk over a list of about MB megabytes "
                          "per process (beyond the 1 MB L2 of each core, within the shared L3 at 20)")
     a = ap.parse_args()

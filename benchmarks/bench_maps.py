@@ -16,7 +16,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
 
-from common import ArgumentParser, data_dir, median_time, positive_int, table  # noqa: E402
+from common import ArgumentParser, data_dir, median_time, nonneg_int, positive_int, table  # noqa: E402
 
 from bugnav.io import movingai, rosmap  # noqa: E402
 from bugnav.io.grid import grid_to_obstacles  # noqa: E402
@@ -74,8 +74,8 @@ def generator_rows(n: int, ratio: int) -> list[list]:
 def main() -> None:
     ap = ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=positive_int, default=5, help="timing repeats (median reported)")
-    ap.add_argument("--gen", type=int, default=20, help="scenes per generator for the speed column")
-    ap.add_argument("--ratio", type=int, default=0, help="scenes per generator for mean L*/D (0: skip)")
+    ap.add_argument("--gen", type=positive_int, default=20, help="scenes per generator for the speed column")
+    ap.add_argument("--ratio", type=nonneg_int, default=0, help="scenes per generator for mean L*/D (0: skip)")
     args = ap.parse_args()
     rows = import_rows(args.repeat)
     if rows:

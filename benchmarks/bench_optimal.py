@@ -39,7 +39,7 @@ from bugnav.optimal import prepare_shortest_paths, shortest_path
 from bugnav.world.scene import Obstacle, Scene
 
 sys.path.insert(0, os.path.dirname(__file__))
-from common import ArgumentParser, data_dir  # noqa: E402
+from common import ArgumentParser, data_dir, nonneg_int, positive_int  # noqa: E402
 
 
 def random_convex_scene(n: int, seed: int, circles: bool = False) -> Scene:
@@ -246,15 +246,16 @@ def bench_maps(names: list[str], n_queries: int, runs: int, full: bool, check: i
 
 def main() -> None:
     ap = ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--runs", type=int, default=7)
-    ap.add_argument("--sizes", type=int, nargs="+", default=[25, 100, 400])
-    ap.add_argument("--circle-sizes", type=int, nargs="*", default=[100])
-    ap.add_argument("--peer-runs", type=int, default=3, help="seeds for the extremitypathfinder row (0: skip)")
+    ap.add_argument("--runs", type=positive_int, default=7)
+    ap.add_argument("--sizes", type=positive_int, nargs="+", default=[25, 100, 400])
+    ap.add_argument("--circle-sizes", type=positive_int, nargs="*", default=[100])
+    ap.add_argument("--peer-runs", type=nonneg_int, default=3, help="seeds for the extremitypathfinder row (0: skip)")
     ap.add_argument("--maps", nargs="*", default=["arena.map", "maze-100-1.map", "16room_000.map",
                                                   "random512-10-0.map"])
-    ap.add_argument("--map-runs", type=int, default=3)
-    ap.add_argument("--queries", type=int, default=0, help="scenarios per map (0: every scenario of the .scen file)")
-    ap.add_argument("--check", type=int, default=50,
+    ap.add_argument("--map-runs", type=positive_int, default=3)
+    ap.add_argument("--queries", type=nonneg_int, default=0,
+                    help="scenarios per map (0: every scenario of the .scen file)")
+    ap.add_argument("--check", type=nonneg_int, default=50,
                     help="scenarios whose lengths are compared with the visibility graph (first process; 0: none)")
     ap.add_argument("--full", action="store_true", help="also time the old full graph on the smaller maps")
     ap.add_argument("--maps-only", action="store_true", help="only the MovingAI rows (no first call, no fields)")

@@ -26,7 +26,7 @@ import textwrap
 import time
 
 sys.path.insert(0, os.path.dirname(__file__))
-from common import ArgumentParser, data_dir, positive_float  # noqa: E402
+from common import ArgumentParser, data_dir, positive_float, positive_int  # noqa: E402
 
 _COMMON = textwrap.dedent("""
     import json, sys, time
@@ -113,7 +113,7 @@ def side(code: str, args: list[str], timeout: float) -> tuple[dict | None, float
 def main() -> None:
     ap = ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--maps", nargs="+", default=["16room_000.map"], help="MovingAI map file names")
-    ap.add_argument("--queries", type=int, default=21, help="scenarios read; the longest is asked")
+    ap.add_argument("--queries", type=positive_int, default=21, help="scenarios read; the longest is asked")
     ap.add_argument("--timeout", type=positive_float, default=500.0,
                     help="CPU-time limit per side, s (CPU, not wall clock: the machine may be shared)")
     args = ap.parse_args()

@@ -28,7 +28,7 @@ from bugnav.geometry.raycast import RayCaster, scan_angles, warm_up
 
 sys.path.insert(0, os.path.dirname(__file__))
 
-from common import ArgumentParser  # noqa: E402
+from common import ArgumentParser, positive_int  # noqa: E402
 
 
 def random_field(n_edges: int, fill: float, seed: int) -> tuple[np.ndarray, np.ndarray, float]:
@@ -79,10 +79,10 @@ def rays_per_second(rc: RayCaster, origins: np.ndarray, angles: np.ndarray, back
 
 def main() -> None:
     ap = ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--edges", type=int, nargs="+", default=[1000, 4000, 40000])
-    ap.add_argument("--origins", type=int, default=1000)
-    ap.add_argument("--numpy-origins", type=int, default=40)
-    ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--edges", type=positive_int, nargs="+", default=[1000, 4000, 40000])
+    ap.add_argument("--origins", type=positive_int, default=1000)
+    ap.add_argument("--numpy-origins", type=positive_int, default=40)
+    ap.add_argument("--repeat", type=positive_int, default=7)
     ap.add_argument("--no-numpy", action="store_true")
     args = ap.parse_args()
     warm_up()

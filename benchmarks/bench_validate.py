@@ -32,7 +32,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(__file__))
 
-from common import ArgumentParser, table  # noqa: E402
+from common import ArgumentParser, positive_int, table  # noqa: E402
 
 from bugnav.io.grid import grid_to_obstacles  # noqa: E402
 from bugnav.world import validate as V  # noqa: E402
@@ -182,12 +182,12 @@ def import_rows(runs: int, sides: list[int], png_side: int) -> list[list]:
 
 def main() -> None:
     ap = ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--runs", type=int, default=3)
-    ap.add_argument("--max-n", type=int, default=1_000_000, help="largest vertex count validated")
+    ap.add_argument("--runs", type=positive_int, default=3)
+    ap.add_argument("--max-n", type=positive_int, default=1_000_000, help="largest vertex count validated")
     ap.add_argument("--skip-import", action="store_true")
     ap.add_argument("--skip-validation", action="store_true")
     ap.add_argument("--sides", default="1000,2000", help="random MovingAI map sides (comma-separated)")
-    ap.add_argument("--png", type=int, default=12000, help="side of the big ROS PNG")
+    ap.add_argument("--png", type=positive_int, default=12000, help="side of the big ROS PNG")
     args = ap.parse_args()
     sizes = [n for n in (5_000, 25_000, 100_000, 250_000, 1_000_000) if n <= args.max_n]
     try:

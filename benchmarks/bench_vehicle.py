@@ -33,7 +33,7 @@ from bugnav.world.world import World
 
 sys.path.insert(0, os.path.dirname(__file__))
 
-from common import ArgumentParser  # noqa: E402
+from common import ArgumentParser, positive_int  # noqa: E402
 
 TARGET = 2000.0  # control steps per second (issue 4, section 5)
 
@@ -70,7 +70,7 @@ def _median_time(fn, n: int) -> float:
 
 def main() -> None:
     ap = ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--repeat", type=positive_int, default=5)
     args = ap.parse_args()
     sc = thousand_edge_scene()
     world = World(sc)

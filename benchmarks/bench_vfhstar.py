@@ -23,7 +23,7 @@ from bugnav.world.scene import Scene
 
 sys.path.insert(0, os.path.dirname(__file__))
 
-from common import ArgumentParser  # noqa: E402
+from common import ArgumentParser, positive_int  # noqa: E402
 
 SCENES = {"box": Scene((0, 0), (6, 0), [[(2.5, -1), (3.5, -1), (3.5, 1), (2.5, 1)]], name="box"),
           "mbug_env4": "mbug_env4", "mbug_env5": "mbug_env5"}
@@ -45,7 +45,7 @@ def cold(planner: str) -> tuple[float, float]:
 
 def main(argv: list[str] | None = None) -> int:
     ap = ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--repeat", type=positive_int, default=5)
     ap.add_argument("--no-cold", action="store_true")
     args = ap.parse_args(argv)
     print(f"{'scene':10s} {'planner':8s} {'outcome':8s} {'steps':>6s} {'CPU s/run':>10s} {'ms/step':>8s}"

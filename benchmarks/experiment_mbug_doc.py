@@ -20,7 +20,7 @@ from pathlib import Path
 
 sys.path.insert(0, os.path.dirname(__file__))
 
-from common import ArgumentParser  # noqa: E402
+from common import ArgumentParser, nonneg_int, positive_int  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 BEGIN, END = "<!-- generated: begin -->", "<!-- generated: end -->"
@@ -60,8 +60,8 @@ def replace_block(doc: str, block: str) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     ap = ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--runs", type=int, default=10, help="runs per cell (LIDAR seeds seed..seed+runs-1)")
-    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--runs", type=positive_int, default=10, help="runs per cell (LIDAR seeds seed..seed+runs-1)")
+    ap.add_argument("--seed", type=nonneg_int, default=0)
     ap.add_argument("--out", type=Path, default=ROOT / "out" / "experiment-mbug")
     ap.add_argument("--doc", type=Path, default=ROOT / "docs" / "experiment-mbug.md")
     ap.add_argument("--images", type=Path, default=ROOT / "docs" / "img" / "experiment-mbug")

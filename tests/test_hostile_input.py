@@ -859,6 +859,15 @@ def test_every_owned_benchmark_script_s_usage_error_is_one_line():
     cases += [(s, a) for s, a, _ in CASES if s in ONE_LINE_SCRIPTS]
     cases += [("check_correctness.py", ["0"]), ("check_walled.py", ["-5"]), ("bench_cold.py", ["--processes"]),
               ("bench_vehicle.py", ["--nosuch", "--other"])]
+    # counts and sizes that used to be any int (0 or -1 reached the measuring code: a traceback there)
+    bad = [("bench_optimal.py", ["--runs", "0"], "--runs"), ("bench_optimal.py", ["--sizes", "5", "-1"], "--sizes"),
+           ("bench_optimal.py", ["--queries", "-1"], "--queries"), ("bench_raycast.py", ["--edges", "0"], "--edges"),
+           ("bench_cores.py", ["--work", "nan"], "--work"), ("bench_cores.py", ["--memory", "-1"], "--memory"),
+           ("bench_animate.py", ["--max-frames", "0"], "--max-frames"), ("bench_maps.py", ["--gen", "0"], "--gen"),
+           ("experiment_mbug_doc.py", ["--runs", "-1"], "--runs"), ("bench_validate.py", ["--max-n", "0"], "--max-n"),
+           ("bench_vehicle.py", ["--repeat", "0"], "--repeat"), ("bench_vfhstar.py", ["--repeat", "x"], "--repeat"),
+           ("bench_peer_maps.py", ["--queries", "0"], "--queries")]
+    cases += [(s, a) for s, a, _ in bad]
     probe = subprocess.run([sys.executable, "-c", _USAGE_PROBE,
                             json.dumps([[str(BENCH / s), a] for s, a in cases])],
                            capture_output=True, text=True, timeout=300, cwd=str(BENCH))
@@ -867,3 +876,7 @@ def test_every_owned_benchmark_script_s_usage_error_is_one_line():
         assert code == 2, (script, args, code, err)
         assert err.count("\n") == 1 and "Traceback" not in err, (script, args, err)
         assert err.startswith(f"{script}: error: ") and err.endswith(f" (see {script} --help)\n"), (script, err)
+    named = {(s, tuple(a)): o for s, a, o in bad}
+    for (script, args), (_, err) in zip(cases, json.loads(probe.stdout), strict=True):
+        if (script, tuple(args)) in named:
+            assert f"argument {named[script, tuple(args)]}: " in err, err
