@@ -129,6 +129,13 @@ def test_a_folder_suite_names_every_entry_it_skips_and_never_opens_a_fifo(tmp_pa
     assert len(s) == 1 and list(s.notes) == [
         f"suite 'movingai:{m}': skipped {m}/p.map: is a FIFO (named pipe), not a map file (not opened)",
         f"suite 'movingai:{m}': skipped {m}/sub.map: is a directory, not a map file"]
+    # maps= picks maps: the others are not mentioned; a picked one that is not a regular file is an error
+    s = _within(lambda: resolve_suite(f"movingai:{m}:maps=m"))
+    assert len(s) == 1 and s.notes == ()
+    with pytest.raises(SuiteError) as e:
+        _within(lambda: resolve_suite(f"movingai:{m}:maps=m,p"))
+    assert str(e.value) == (f"suite 'movingai:{m}:maps=m,p': map {m}/p.map: is a FIFO (named pipe), not a map "
+                            "file (not opened)")
 
 
 @pytest.mark.parametrize("spec, message", [

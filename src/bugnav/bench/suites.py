@@ -296,9 +296,9 @@ def _generated(spec: str, kind: str, opts: dict[str, str]) -> list[SuiteScene]:
 
 
 def _folder_files(path: Path, wanted: Callable[[Path], bool],
-                  what: str = "scene file") -> tuple[list[Path], list[str]]:
+                  what: str = "scene file") -> tuple[list[Path], list[tuple[Path, str]]]:
     """The regular files of the folder ``path`` that ``wanted`` (``*.yaml``, ``*.yml``, ``*.json``; or
-    ``*.map``), and ``"<entry>: <why>"`` for every other entry named like one: a folder, a FIFO, a
+    ``*.map``), and ``(entry, why)`` for every other entry named like one: a folder, a FIFO, a
     socket, a device (never opened: opening a FIFO waits for a writer forever), a symlink loop or a
     broken link. Such an entry is skipped with a note saying which and why: a sweep of the rest goes
     on, and nobody wonders where a scene went."""
@@ -307,7 +307,7 @@ def _folder_files(path: Path, wanted: Callable[[Path], bool],
     from bugnav.io.files import describe_mode, missing_reason
 
     files: list[Path] = []
-    skipped: list[str] = []
+    skipped: list[tuple[Path, str]] = []
     for p in sorted(path.iterdir()):
         if not wanted(p):
             continue
@@ -320,7 +320,7 @@ def _folder_files(path: Path, wanted: Callable[[Path], bool],
                 files.append(p)
                 continue
             why = f"is {describe_mode(mode)}, not a {what}" + ("" if stat.S_ISDIR(mode) else " (not opened)")
-        skipped.append(f"{p}: {why}")
+        skipped.append((p, why))
     return files, skipped
 
 
@@ -329,9 +329,10 @@ def _scene_files(spec: str, path: Path) -> tuple[list[SuiteScene], list[str]]:
     if path.is_dir():
         files, skipped = _folder_files(path, lambda p: p.suffix.lower() in SCENE_SUFFIXES)
         if not files:
-            more = f" (skipped {len(skipped)}: {skipped[0]}{' ...' if len(skipped) > 1 else ''})" if skipped else ""
+            first = f"{skipped[0][0]}: {skipped[0][1]}" if skipped else ""
+            more = f" (skipped {len(skipped)}: {first}{' ...' if len(skipped) > 1 else ''})" if skipped else ""
             raise SuiteError(f"suite {spec!r}: no scene files (*.yaml, *.yml, *.json) in {path}{more}")
-        notes = [f"suite {spec!r}: skipped {entry}" for entry in skipped]
+        notes = [f"suite {spec!r}: skipped {entry}: {why}" for entry, why in skipped]
     elif path.is_file():
         files = [path]
     elif path.exists():  # a FIFO, a socket, a device: never opened
@@ -383,13 +384,18 @@ def _movingai(spec: str, path_text: str, opts: dict[str, str],
     notes: list[str] = []
     if path.is_dir():
         maps, skipped = _folder_files(path, lambda p: p.suffix == ".map", "map file")
-        notes = [f"suite {spec!r}: skipped {entry}" for entry in skipped]
-        if wanted:
+        notes = [f"suite {spec!r}: skipped {entry}: {why}" for entry, why in skipped]
+        if wanted:  # only the maps named matter: one of them not a regular file is an error
             by_stem = {p.stem: p for p in maps}
+            unusable = {p.stem: f"{p}: {why}" for p, why in skipped}
+            bad = [unusable[w] for w in wanted if w in unusable]
+            if bad:
+                raise SuiteError(f"suite {spec!r}: map {bad[0]}")
             absent = [w for w in wanted if w not in by_stem]
             if absent:
                 raise SuiteError(f"suite {spec!r}: no map {', '.join(absent)}.map in {path}")
             maps = [by_stem[w] for w in wanted]
+            notes = []
         if not maps:
             raise SuiteError(f"suite {spec!r}: no .map files in {path}")
     else:
