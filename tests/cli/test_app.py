@@ -103,6 +103,10 @@ def _one_error_line(res, *words):
     (["experiment", "mbug", "--runs", "x"], ["'--runs'", "expected an integer, got 'x'"]),
     (["serve", "--port", "abc"], ["'--port'", "expected an integer, got 'abc'"]),
     (["--foo"], ["no such option: --foo"]),
+    # click offered '--out' for '--nosuch' (the dashes match); the suggestion compares the names alone
+    (["run", "block", "--nosuch"], ["bugnav run: no such option: --nosuch (bugnav run -h for help)"]),
+    (["run", "block", "--planer", "bug2"], ["no such option: --planer (did you mean '--planner'?) (bugnav run"]),
+    (["generate", "maze", "--cout", "3"], ["no such option: --cout (did you mean '--count'?)"]),
     (["nosuch"], ["no such command 'nosuch'"]),
 ])
 def test_usage_errors_are_one_error_line_and_exit_2(tmp_path, args, words):

@@ -66,6 +66,15 @@ def usage_line(exc: Any, command_path: str | None = None) -> str:
     (bugnav run -h for help)``. ``command_path``: the command's path when the error carries no context
     (click's parser raises "option '-p' requires an argument" without one)."""
     msg = " ".join(exc.format_message().split())
+    option, offered = getattr(exc, "option_name", None), getattr(exc, "possibilities", None)
+    if isinstance(option, str) and offered and "no such option" in msg.lower():
+        # click offers what difflib finds among '--x' spellings ('--nosuch' -> '--out': the dashes match);
+        # the one suggestion rule of bugnav compares the names without them
+        from bugnav.errors import did_you_mean
+
+        names = {str(o).lstrip("-"): str(o) for o in offered}
+        hint = did_you_mean(option.lstrip("-"), list(names))
+        msg = f"no such option: {option}" + (f" (did you mean '{names[hint.split(chr(39))[1]]}'?)" if hint else "")
     cause = exc.__cause__
     if cause is not None and callable(getattr(cause, "errors", None)):  # typer's pydantic coercion
         with contextlib.suppress(Exception):
