@@ -340,6 +340,9 @@ def test_fifo_on_the_command_line_exits_2_without_hanging(tmp_path):
         assert res.stderr.startswith("error: ") and "Traceback" not in res.stderr, res.stderr
     with pytest.raises(suites.SuiteError, match="is a FIFO"):
         suites.resolve_suite(str(fifo))
+    # a FIFO as the results file of `bugnav report` was 'No such file'
+    res = _cli("report", fifo, "-o", tmp_path / "rep")
+    assert res.exit_code == 2 and res.stderr == f"error: {fifo}: is a FIFO (named pipe), not a results file\n"
 
 
 # ----------------------------------------------------------------------------- the Python API
@@ -699,3 +702,181 @@ def test_a_bad_argument_is_a_usage_error_naming_the_option(script, args, option)
     assert "Traceback" not in p.stderr and p.stdout == ""
     last = p.stderr.strip().splitlines()[-1]
     assert last.startswith(f"{script}: error:") and option in last, last
+
+
+# ----------------------------------------------------------------- paths that cannot be used
+
+
+def _cli(*args):
+    from tests.cli.invoke import _cli as invoke
+
+    return invoke(*args)
+
+
+def _path_commands(p, tmp_path):
+    """Every command that reads a path the user gives: (kind, argv), kind the key of its message."""
+    out = tmp_path / "out"
+    return [
+        ("bench movingai", ["bench", f"movingai:{p}", "-o", out / "r.jsonl"]),
+        ("bench", ["bench", str(p), "-o", out / "r.jsonl"]), ("bench", ["bench", f"s=dir:{p}", "-o", out / "r.jsonl"]),
+        ("run", ["run", p, "-p", "bug2"]), ("validate", ["validate", p]), ("show", ["show", p, "-o", out / "x.png"]),
+        ("animate", ["animate", p, "-p", "bug2", "-o", out / "x.gif"]),
+        ("view", ["view", p, "-p", "bug2", "-o", out / "x.html"]),
+        ("import", ["import", "movingai", p, "-o", out / "m"]),
+        ("import", ["import", "ros", p, "--start", "0", "0", "--goal", "1", "1", "-o", out / "o.yaml"]),
+        ("report", ["report", p, "-o", out / "rep"]),
+        ("serve", ["serve", p, "--root", tmp_path, "--port", "1"]),  # refused before it binds
+    ]
+
+
+@pytest.mark.skipif(not hasattr(os, "symlink"), reason="no symbolic links")
+@pytest.mark.parametrize("kind", ["loop", "dangling", "directory"])
+def test_every_path_taking_command_says_what_is_wrong_with_the_path(tmp_path, kind):
+    """A symlink loop is 'cannot be resolved: symlink loop' (it was 'does not exist' / 'no such
+    file'), a link to nothing says so, a folder where a file belongs is 'a directory' / 'a folder';
+    one line, exit 2, nothing written."""
+    if kind == "loop":
+        p = tmp_path / "loop1.map"
+        os.symlink(tmp_path / "loop2.map", p)
+        os.symlink(p, tmp_path / "loop2.map")
+        want = {"*": "cannot be resolved: symlink loop"}
+    elif kind == "dangling":
+        p = tmp_path / "gone.yaml"
+        os.symlink(tmp_path / "nothing", p)
+        want = {"*": f"is a broken symbolic link (to '{tmp_path / 'nothing'}', which does not exist)"}
+    else:
+        p = tmp_path / "folder.yaml"
+        p.mkdir()
+        # for bench a folder is a directory suite or a folder of maps: this one has no scene files, no maps
+        want = {"*": "is a directory, not a", "report": "is a folder, not a results file",
+                "bench movingai": "no .map files in", "bench": "no scene files (*.yaml, *.yml, *.json) in"}
+    for key, argv in _path_commands(p, tmp_path):
+        res = _cli(*argv)
+        assert res.exit_code == 2, (argv, res.output)
+        assert res.stderr.count("\n") == 1 and res.stderr.startswith("error: "), (argv, res.stderr)
+        shown = p.name if key == "serve" else str(p)  # serve names a file by its path in the served folder
+        assert want.get(key, want["*"]) in res.stderr and shown in res.stderr, (argv, res.stderr)
+        assert "does not exist" not in res.stderr.replace("which does not exist", ""), (argv, res.stderr)
+        assert not (tmp_path / "out").exists() or not any((tmp_path / "out").rglob("*.*")), argv
+
+
+def test_a_file_without_read_permission_is_one_line_naming_it(tmp_path, monkeypatch):
+    """chmod 000 (real when not root; as root, where every file is readable, the refusal is mocked at
+    os.open, where the kernel would refuse it)."""
+    import errno
+
+    scene = tmp_path / "locked.yaml"
+    scene.write_text(f"start: [0, 0]\ngoal: [10, 0]\nobstacles: [{SQUARE}]\n")
+    results = tmp_path / "r.jsonl"
+    results.write_text('{"key": "k", "suite": "s", "scene": "x", "planner": "bug2", "outcome": "reached"}\n')
+    scene.chmod(0)
+    results.chmod(0)
+    if os.geteuid() == 0:
+        real_open = os.open
+
+        def refusing_open(path, flags, *args, **kw):
+            if os.fspath(path) in (str(scene), str(results)) and not flags & (os.O_WRONLY | os.O_RDWR):
+                raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), os.fspath(path))
+            return real_open(path, flags, *args, **kw)
+
+        monkeypatch.setattr(os, "open", refusing_open)  # how bugnav opens the files a user names
+        import builtins
+        import io
+
+        real_builtin_open = builtins.open
+
+        def refusing_builtin_open(file, mode="r", *args, **kw):
+            if isinstance(file, str | os.PathLike) and os.fspath(file) in (str(scene), str(results)) \
+                    and not any(c in mode for c in "wa+"):
+                raise PermissionError(errno.EACCES, os.strerror(errno.EACCES), os.fspath(file))
+            return real_builtin_open(file, mode, *args, **kw)
+
+        monkeypatch.setattr(builtins, "open", refusing_builtin_open)
+        monkeypatch.setattr(io, "open", refusing_builtin_open)  # Path.read_bytes
+    try:
+        for argv, want in ((["validate", scene], f"error: {scene}: cannot open the scene file (Permission denied)"),
+                           (["run", scene, "-p", "bug2"], f"error: {scene}: cannot open the scene file "
+                                                          "(Permission denied)"),
+                           (["report", results, "-o", tmp_path / "rep"], f"error: {results}: Permission denied")):
+            res = _cli(*argv)
+            assert res.exit_code == 2, (argv, res.output)
+            assert res.stderr == want + "\n", (argv, res.stderr)
+    finally:
+        scene.chmod(0o644)
+        results.chmod(0o644)
+
+
+@needs_fifo
+def test_bench_on_a_folder_with_a_fifo_and_a_folder_named_like_scenes_warns_and_never_hangs(tmp_path):
+    d = tmp_path / "scenes"
+    d.mkdir()
+    (d / "ok.yaml").write_text(f"start: [0, 0]\ngoal: [10, 0]\nobstacles: [{SQUARE}]\n")
+    (d / "sub.yaml").mkdir()
+    os.mkfifo(d / "pipe.yaml")
+    out = tmp_path / "r.jsonl"
+    res = run_cli("bench", str(d), "-p", "bug2", "-j", "1", "--no-progress", "-o", str(out), timeout=120)
+    assert res.returncode == 0, res.stderr
+    notes = [line for line in res.stderr.splitlines() if "skipped" in line]
+    assert notes == [f"note: suite '{d}': skipped {d}/pipe.yaml: is a FIFO (named pipe), not a scene file "
+                     "(not opened)",
+                     f"note: suite '{d}': skipped {d}/sub.yaml: is a directory, not a scene file"], res.stderr
+    assert "1 runs planned" in res.stdout and len(out.read_text().splitlines()) == 1
+    (d / "ok.yaml").unlink()  # nothing left but the FIFO and the folder: one error line, exit 2
+    res = run_cli("bench", str(d), "-p", "bug2", "-o", str(tmp_path / "r2.jsonl"), timeout=120)
+    assert res.returncode == 2 and res.stderr.count("\n") == 1 and "skipped 2: " in res.stderr, res.stderr
+
+
+# the scripts of benchmarks/ whose parser is benchmarks/common.ArgumentParser (bench_core.py and
+# bench_sweep.py are the lead's: their usage errors end in the same line, after argparse's usage)
+ONE_LINE_SCRIPTS = ["bench_animate.py", "bench_cold.py", "bench_cores.py", "bench_maps.py", "bench_optimal.py",
+                    "bench_peer_maps.py", "bench_plots.py", "bench_raycast.py", "bench_validate.py",
+                    "bench_vehicle.py", "bench_vfhstar.py", "check_correctness.py", "check_vehicle_families.py",
+                    "check_walled.py", "experiment_mbug_doc.py"]
+
+_USAGE_PROBE = r"""
+import contextlib, io, json, runpy, sys
+out = []
+for script, args in json.loads(sys.argv[1]):
+    err = io.StringIO()
+    sys.argv = [script, *args]
+    code = None
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        try:
+            runpy.run_path(script, run_name="__main__")
+        except SystemExit as exc:
+            code = exc.code
+    out.append([code, err.getvalue()])
+print(json.dumps(out))
+"""
+
+
+def test_every_owned_benchmark_script_s_usage_error_is_one_line():
+    """A usage error of a benchmark script is one line, `prog: error: ... (see prog --help)`, exit 2:
+    an unknown option, a missing value, a bad value of a typed option, the script's own ap.error()."""
+    import json
+
+    cases = [(s, ["--nosuch-option"]) for s in ONE_LINE_SCRIPTS]
+    cases += [(s, a) for s, a, _ in CASES if s in ONE_LINE_SCRIPTS]
+    cases += [("check_correctness.py", ["0"]), ("check_walled.py", ["-5"]), ("bench_cold.py", ["--processes"]),
+              ("bench_vehicle.py", ["--nosuch", "--other"])]
+    # counts and sizes that used to be any int (0 or -1 reached the measuring code: a traceback there)
+    bad = [("bench_optimal.py", ["--runs", "0"], "--runs"), ("bench_optimal.py", ["--sizes", "5", "-1"], "--sizes"),
+           ("bench_optimal.py", ["--queries", "-1"], "--queries"), ("bench_raycast.py", ["--edges", "0"], "--edges"),
+           ("bench_cores.py", ["--work", "nan"], "--work"), ("bench_cores.py", ["--memory", "-1"], "--memory"),
+           ("bench_animate.py", ["--max-frames", "0"], "--max-frames"), ("bench_maps.py", ["--gen", "0"], "--gen"),
+           ("experiment_mbug_doc.py", ["--runs", "-1"], "--runs"), ("bench_validate.py", ["--max-n", "0"], "--max-n"),
+           ("bench_vehicle.py", ["--repeat", "0"], "--repeat"), ("bench_vfhstar.py", ["--repeat", "x"], "--repeat"),
+           ("bench_peer_maps.py", ["--queries", "0"], "--queries")]
+    cases += [(s, a) for s, a, _ in bad]
+    probe = subprocess.run([sys.executable, "-c", _USAGE_PROBE,
+                            json.dumps([[str(BENCH / s), a] for s, a in cases])],
+                           capture_output=True, text=True, timeout=300, cwd=str(BENCH))
+    assert probe.returncode == 0, probe.stderr
+    for (script, args), (code, err) in zip(cases, json.loads(probe.stdout), strict=True):
+        assert code == 2, (script, args, code, err)
+        assert err.count("\n") == 1 and "Traceback" not in err, (script, args, err)
+        assert err.startswith(f"{script}: error: ") and err.endswith(f" (see {script} --help)\n"), (script, err)
+    named = {(s, tuple(a)): o for s, a, o in bad}
+    for (script, args), (_, err) in zip(cases, json.loads(probe.stdout), strict=True):
+        if (script, tuple(args)) in named:
+            assert f"argument {named[script, tuple(args)]}: " in err, err

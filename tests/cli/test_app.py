@@ -85,7 +85,14 @@ def _one_error_line(res, *words):
 @pytest.mark.parametrize("args, words", [
     (["run", "block"], ["bugnav run: missing option '--planner' / '-p'", "bugnav run -h"]),
     (["run"], ["bugnav run: missing argument 'SCENE'"]),
-    (["run", "block", "-p"], ["'-p' requires an argument"]),
+    (["run", "block", "-p"], ["bugnav run: option '-p' requires an argument (bugnav run -h for help)"]),
+    (["suites", "--out"], ["bugnav suites: option '--out' requires an argument (bugnav suites -h for help)"]),
+    (["import", "ros", "m.yaml", "--start"], ["bugnav import ros: option '--start' requires 2 arguments"]),
+    (["bench", "smoke", "-o", "{tmp}/r.jsonl", "-p"], ["bugnav bench: option '-p' requires an argument"]),
+    (["rn", "block"], ["bugnav: no such command 'rn'. Did you mean 'run'?"]),
+    (["import", "rosmap"], ["bugnav import: no such command 'rosmap'"]),
+    (["experiment", "mbugg"], ["bugnav experiment: no such command 'mbugg'"]),
+    (["run", "block", "-p", "bug2", "--direction"], ["bugnav run: option '--direction' requires an argument"]),
     (["run", "block", "-p", "bug2", "--colour", "red"], ["no such option: --colour"]),
     (["generate", "maze", "--count", "x", "-o", "{tmp}/g"], ["'--count'", "expected an integer, got 'x'"]),
     (["generate", "maze"], ["bugnav generate: missing option '--out'"]),
@@ -96,10 +103,19 @@ def _one_error_line(res, *words):
     (["experiment", "mbug", "--runs", "x"], ["'--runs'", "expected an integer, got 'x'"]),
     (["serve", "--port", "abc"], ["'--port'", "expected an integer, got 'abc'"]),
     (["--foo"], ["no such option: --foo"]),
+    # click offered '--out' for '--nosuch' (the dashes match); the suggestion compares the names alone
+    (["run", "block", "--nosuch"], ["bugnav run: no such option: --nosuch (bugnav run -h for help)"]),
+    (["run", "block", "--planer", "bug2"], ["no such option: --planer (did you mean '--planner'?) (bugnav run"]),
+    (["generate", "maze", "--cout", "3"], ["no such option: --cout (did you mean '--count'?)"]),
     (["nosuch"], ["no such command 'nosuch'"]),
 ])
 def test_usage_errors_are_one_error_line_and_exit_2(tmp_path, args, words):
-    _one_error_line(_invoke(*[a.format(tmp=tmp_path) for a in args]), *words)
+    import re
+
+    line = _one_error_line(_invoke(*[a.format(tmp=tmp_path) for a in args]), *words)
+    # every usage error names its command and where its help is (an option missing its value did not)
+    m = re.fullmatch(r"error: (bugnav(?: [a-z]+)*): .+ \((bugnav(?: [a-z]+)*) -h for help\)", line)
+    assert m and m.group(1) == m.group(2), line
 
 
 def test_usage_errors_through_the_installed_entry_point(tmp_path):
@@ -535,3 +551,19 @@ def test_a_symlink_loop_as_output_is_refused_and_stays_a_link(tmp_path):
                     f"cannot create it: {tmp_path / 'd1'} is a symbolic link to nothing (or a loop of them)")
     assert (tmp_path / "d1").is_symlink() and sorted(p.name for p in tmp_path.iterdir()) == [
         "d1", "d2", "lo1.json", "lo2.json"]
+
+
+def test_a_value_error_whose_message_starts_with_a_blank_line_is_still_said(capsys):
+    """matplotlib's mathtext errors begin with a newline: the error line was a bare 'error: '."""
+    import typer
+
+    from bugnav.cli.app import cli_errors
+
+    with pytest.raises(typer.Exit) as info:
+        with cli_errors():
+            raise ValueError("\n\\frac{\n     ^\nParseSyntaxException: Expected \\frac{num}{den}")
+    assert info.value.exit_code == 2
+    assert capsys.readouterr().err == "error: \\frac{\n"
+    with pytest.raises(typer.Exit), cli_errors():
+        raise ValueError("\n \n")
+    assert capsys.readouterr().err == "error: ValueError\n"

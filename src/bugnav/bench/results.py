@@ -5,7 +5,8 @@ small batch, so a process killed with SIGKILL loses at most the runs that were i
 kill can leave behind is a torn last line (bytes without a terminating newline):
 
 * :func:`read_results` never raises on bad content: it skips every line that is not a complete JSON
-  record (torn tail, garbage, a record without a key) and reports it in ``ResultsFile.malformed``;
+  record (torn tail, garbage, an object without one of :data:`REQUIRED_FIELDS`) and reports it in
+  ``ResultsFile.malformed`` (line number and reason, e.g. ``missing field 'suite'``);
 * :class:`ResultsWriter` repairs the tail before it appends: a torn fragment is truncated away (its run
   is then missing from the file, so the next sweep redoes it); a complete record that only lost its
   newline gets the newline back.
@@ -183,6 +184,37 @@ def _jsonable(obj: Any) -> Any:
     return str(obj)
 
 
+# ---------------------------------------------------------------------------------- displaying text
+
+#: the invisible characters that reorder the text around them (bidirectional embeddings, overrides,
+#: isolates and marks): a name holding one can show as another
+_BIDI_CONTROLS = frozenset([0x061C, 0x200E, 0x200F, *range(0x202A, 0x202F), *range(0x2066, 0x206A)])
+
+
+def display_text(value: Any) -> str:
+    """``value`` as text that is safe to render anywhere (a terminal, a Markdown or HTML table, a chart
+    title): every control character (C0, DEL, C1), line or paragraph separator, lone surrogate and
+    bidirectional control is written as its escape (``\\x1b``, ``\\n``, ``\\u2028``, ...). Printable text
+    comes back unchanged.
+
+    A results file is data from outside: its suite, scene, planner, label, group and outcome strings
+    go through this on their way into every report (bench.report, viz.report, the report's viewers),
+    so a hostile line cannot break a table row or send escape sequences to a terminal."""
+    text = value if isinstance(value, str) else str(value)
+    if text.isprintable():  # the fast path; every character it lets through is safe
+        return text
+    import unicodedata
+
+    out = []
+    for ch in text:
+        o = ord(ch)
+        if o in _BIDI_CONTROLS or unicodedata.category(ch) in ("Cc", "Cs", "Zl", "Zp"):
+            out.append(ch.encode("unicode_escape").decode("ascii"))
+        else:
+            out.append(ch)
+    return "".join(out)
+
+
 # ------------------------------------------------------------------------------------------ reading
 
 
@@ -225,7 +257,36 @@ def entry_id(record: Mapping[str, Any]) -> tuple[str, str, str]:
     return (str(record["key"]), str(record.get("suite", "")), str(record.get("scene", "")))
 
 
-def _parse_line(raw: bytes) -> tuple[dict[str, Any] | None, str]:
+#: the fields every record has (``bugnav bench`` writes them all, a run that raised or whose worker died
+#: too) and that the readers need: the run key, where it ran (suite, scene), what ran, how it ended.
+#: A line without one of them is not a record but a damaged line (reported, never used).
+REQUIRED_FIELDS = ("key", "suite", "scene", "planner", "outcome")
+#: optional fields that a reader uses as they are, when present: their type is checked too
+_OPTIONAL_TYPES: dict[str, tuple[type, ...]] = {"label": (str,), "group": (str,), "robot": (str,),
+                                                "scene_index": (int,)}
+
+
+def _record_problem(obj: Mapping[str, Any]) -> str:
+    """Why the JSON object ``obj`` is not a usable record ("" if it is one)."""
+    for name in REQUIRED_FIELDS:
+        if name not in obj:
+            return f"missing field '{name}'"
+        v = obj[name]
+        if not isinstance(v, str):
+            return f"field '{name}' must be a string, got {json.dumps(v)[:40]}"
+        if not v and name in ("key", "planner", "outcome"):
+            return f"field '{name}' is empty"
+    for name, types in _OPTIONAL_TYPES.items():
+        v = obj.get(name)
+        if v is not None and (not isinstance(v, types) or isinstance(v, bool)):
+            want = "an integer" if types == (int,) else "a string"
+            return f"field '{name}' must be {want}, got {json.dumps(v)[:40]}"
+    return ""
+
+
+def _parse_line(raw: bytes, complete: bool = True) -> tuple[dict[str, Any] | None, str]:
+    """The record on one line, or (None, why not). ``complete=False``: any JSON object with a key
+    (what :func:`repair_tail` keeps: a whole line is never cut away, only a torn one)."""
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError:
@@ -236,12 +297,17 @@ def _parse_line(raw: bytes) -> tuple[dict[str, Any] | None, str]:
         obj = json.loads(text)
     except json.JSONDecodeError as exc:
         return None, f"not JSON ({exc.msg} at column {exc.colno})"
+    except RecursionError:  # [[[[... nested deeper than the interpreter's stack
+        return None, "not JSON that can be read (nested too deeply)"
+    except ValueError as exc:  # an integer of more than 4300 digits, ...
+        return None, f"not JSON that can be read ({' '.join(str(exc).split(':')[0].split())[:100]})"
     if not isinstance(obj, dict):
         return None, "not a JSON object"
     key = obj.get("key")
     if not isinstance(key, str) or not key:
         return None, "no 'key'"
-    return obj, ""
+    why = _record_problem(obj) if complete else ""
+    return (None, why) if why else (obj, "")
 
 
 def read_results(path: str | os.PathLike[str]) -> ResultsFile:
@@ -308,7 +374,7 @@ def repair_tail(path: str | os.PathLike[str]) -> str:
             pos = lo
         f.seek(start)
         tail = f.read(size - start)
-        rec, _ = _parse_line(tail)
+        rec, _ = _parse_line(tail, complete=False)
         if rec is not None:
             f.seek(size)
             f.write(b"\n")

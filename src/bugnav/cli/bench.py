@@ -248,7 +248,8 @@ def _refuse_foreign_file(path: Path) -> None:
     if path.is_file() and path.stat().st_size > 0:
         got = read_results(path)
         if not got.records:
-            raise BugnavError(f"{path}: not a bugnav results file (no valid result line); "
+            first = f"; line {got.malformed[0][0]}: {got.malformed[0][1]}" if got.malformed else ""
+            raise BugnavError(f"{path}: not a bugnav results file (no valid result line{first}); "
                               "refusing to write to it")
 
 
@@ -407,13 +408,20 @@ def report_cmd(
         if results.is_dir():
             raise BugnavError(f"{results}: is a folder, not a results file")
         if not results.is_file():
-            raise FileNotFoundError(2, "No such file", str(results))
+            from bugnav.io.files import describe_mode, missing_reason
+
+            why = missing_reason(results)
+            if why is None:  # a FIFO, a socket, a device: never opened (a FIFO would block)
+                why = f"is {describe_mode(results.stat().st_mode)}, not a results file"
+            raise BugnavError(f"{results}: {'no such file' if why == 'does not exist' else why}")
         if max_scene_bars < 0:
             raise BugnavError(f"--max-scene-bars must be >= 0, got {max_scene_bars}")
         from bugnav.bench.results import read_results
 
-        if not read_results(results).records:
-            raise BugnavError(f"{results}: no valid result line: not a results file written by bugnav bench")
+        got = read_results(results)
+        if not got.records:
+            first = f" (line {got.malformed[0][0]}: {got.malformed[0][1]})" if got.malformed else ""
+            raise BugnavError(f"{results}: no valid result line{first}: not a results file written by bugnav bench")
         output_folder(out)
         # every file of an earlier report stays whole, whatever happens (a full disk, a kill)
         with staged_folder(out) as stage:
@@ -429,8 +437,10 @@ def report_cmd(
                 from bugnav.cli.web import report_viewers
 
                 index, _ = report_viewers(results, stage.path)
+        from bugnav.bench.results import display_text
+
         for note in files.notes:
-            typer.echo(f"note: {stage.text(note)}", err=True)
+            typer.echo(f"note: {display_text(stage.text(note))}", err=True)
         typer.echo(f"wrote {stage.final(files.index)} ({len(files.suites)} suite page(s), "
                    f"{len(files.charts)} chart(s))")
         if index is not None:
