@@ -13,7 +13,6 @@ Cold start (fresh processes, numba's cache) is benchmarks/bench_cold.py.
 
 from __future__ import annotations
 
-import argparse
 import os
 import pickle
 import statistics
@@ -24,7 +23,16 @@ from concurrent.futures import ProcessPoolExecutor
 sys.path.insert(0, os.path.dirname(__file__))
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 
-from common import data_dir, median_time, occupancy_grid, polygon_field, positive_int, rectangle_field, table  # noqa: E402
+from common import (  # noqa: E402
+    ArgumentParser,
+    data_dir,
+    median_time,
+    occupancy_grid,
+    polygon_field,
+    positive_int,
+    rectangle_field,
+    table,
+)
 from peers import have_rtb, rtb_bug2  # noqa: E402
 
 import bugnav  # noqa: E402
@@ -176,7 +184,7 @@ def field_rows() -> list[list]:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=positive_int, default=7, help="timed runs per cell (median reported)")
     ap.add_argument("--only", default="rtb,edges,maps,fields,sweep", help="comma-separated sections")
     args = ap.parse_args()

@@ -38,7 +38,6 @@ The machine is shared: the script prints the load average before and after.
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import statistics
@@ -50,7 +49,7 @@ from pathlib import Path
 
 sys.path.insert(0, os.path.dirname(__file__))
 from bench_cores import together  # noqa: E402
-from common import positive_int, table  # noqa: E402
+from common import ArgumentParser, positive_int, table  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
 SRC = HERE.parent / "src"
@@ -235,7 +234,7 @@ def load() -> str:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap = ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--count", type=positive_int, default=200, help="random_convex scenes (default 200)")
     ap.add_argument("--repeat", type=positive_int, default=3, help="measured sweeps per configuration (default 3)")
     ap.add_argument("--compare", type=Path, help="another checkout's src/ folder, measured interleaved")

@@ -826,9 +826,9 @@ def test_bench_on_a_folder_with_a_fifo_and_a_folder_named_like_scenes_warns_and_
     assert res.returncode == 2 and res.stderr.count("\n") == 1 and "skipped 2: " in res.stderr, res.stderr
 
 
-# the scripts of benchmarks/ whose parser is benchmarks/common.ArgumentParser (bench_core.py and
-# bench_sweep.py are the lead's: their usage errors end in the same line, after argparse's usage)
-ONE_LINE_SCRIPTS = ["bench_animate.py", "bench_cold.py", "bench_cores.py", "bench_maps.py", "bench_optimal.py",
+# the scripts of benchmarks/ whose parser is benchmarks/common.ArgumentParser (every one that takes arguments)
+ONE_LINE_SCRIPTS = ["bench_animate.py", "bench_cold.py", "bench_core.py", "bench_cores.py", "bench_maps.py",
+                    "bench_optimal.py", "bench_sweep.py",
                     "bench_peer_maps.py", "bench_plots.py", "bench_raycast.py", "bench_validate.py",
                     "bench_vehicle.py", "bench_vfhstar.py", "check_correctness.py", "check_vehicle_families.py",
                     "check_walled.py", "experiment_mbug_doc.py"]
