@@ -6,6 +6,7 @@
 'reached'
 """
 
+import bugnav.geometry.jit  # noqa: F401 - first: numba's cache folder (ensure_cache_dir) before any kernel
 from bugnav.errors import BugnavError, SceneError
 from bugnav.sim.prepared import PreparedScene, prepare
 from bugnav.sim.result import Result

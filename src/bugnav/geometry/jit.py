@@ -28,6 +28,60 @@ except ImportError:  # pragma: no cover - exercised only where numba is missing
     numba = None
     HAVE_NUMBA = False
 
+
+
+def _cache_probe():  # pragma: no cover - never called: numba's cache locators are asked about its file
+    pass
+
+
+def ensure_cache_dir(probe=_cache_probe) -> str | None:
+    """Give numba a cache folder if it has none for bugnav's kernels (every kernel is ``cache=True``).
+
+    numba keeps a kernel's cache in ``__pycache__`` beside its module, else in the user's cache folder
+    (``$XDG_CACHE_HOME`` or ``~/.cache``), else in ``$NUMBA_CACHE_DIR``. A read-only install run by a
+    user without a writable home has none of them, and numba then refuses every ``cache=True`` kernel
+    at import (``RuntimeError: cannot cache function ...: no locator available``). Then this points
+    ``numba.config.CACHE_DIR`` at a private folder of the user's in the temporary folder,
+    ``bugnav-numba-<uid>``: created with mode 0700, and used only if it is a real folder (not a link)
+    owned by the user that no one else can write; otherwise a fresh private folder for this process.
+    Returns the folder chosen, or None when numba had one (or numba is missing)."""
+    if not HAVE_NUMBA:
+        return None
+    import tempfile
+
+    from numba.core.caching import FunctionCache
+
+    try:
+        FunctionCache(probe)
+        return None
+    except RuntimeError:
+        pass
+    uid = os.getuid() if hasattr(os, "getuid") else 0
+    path = os.path.join(tempfile.gettempdir(), f"bugnav-numba-{uid}")
+    try:
+        os.mkdir(path, 0o700)
+    except FileExistsError:
+        pass
+    except OSError:
+        path = ""
+    if path:
+        try:
+            st = os.lstat(path)
+            safe = (os.path.isdir(path) and not os.path.islink(path) and st.st_uid == uid
+                    and not st.st_mode & 0o022)
+        except OSError:
+            safe = False
+        if not safe:
+            path = ""
+    if not path:
+        path = tempfile.mkdtemp(prefix="bugnav-numba-")
+    numba.config.CACHE_DIR = path
+    return path
+
+
+#: the cache folder bugnav gave numba at import, or None (numba had one: see :func:`ensure_cache_dir`)
+FALLBACK_CACHE_DIR = ensure_cache_dir() if HAVE_NUMBA else None
+
 if HAVE_NUMBA:
     jit = numba.njit(cache=True)
     jit_parallel = numba.njit(cache=True, parallel=True)
