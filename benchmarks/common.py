@@ -130,49 +130,36 @@ def occupancy_grid(scene: Scene, size: int = 1000):
     return grid
 
 
-def positive_int(text: str) -> int:
-    """argparse type: an integer >= 1 (a one-line usage error otherwise, not a traceback later)."""
-    import argparse
-
+def _number(text: str, kind: type, least: float, strict: bool) -> int | float:
+    """argparse type body: ``text`` as ``kind`` (int or a finite float), at least ``least`` (above it,
+    if ``strict``); else argparse's one-line usage error, not a traceback later."""
     try:
-        value = int(text)
+        value = kind(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"{text!r} must be >= 1")
+        raise argparse.ArgumentTypeError(f"{text!r} is not {'an integer' if kind is int else 'a number'}") from None
+    finite = kind is int or math.isfinite(value)
+    if not (finite and (value > least if strict else value >= least)):
+        bound = f"{'>' if strict else '>='} {least:g}"
+        raise argparse.ArgumentTypeError(f"{text!r} must be {bound}" if kind is int
+                                         else f"{text!r} must be a finite number {bound}")
     return value
+
+
+def positive_int(text: str) -> int:
+    """argparse type: an integer >= 1."""
+    return _number(text, int, 1, False)
 
 
 def nonneg_int(text: str) -> int:
     """argparse type: an integer >= 0 (0 where the option's help says what 0 means)."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"{text!r} must be >= 0")
-    return value
+    return _number(text, int, 0, False)
 
 
 def nonneg_float(text: str) -> float:
     """argparse type: a finite number >= 0."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not (math.isfinite(value) and value >= 0):
-        raise argparse.ArgumentTypeError(f"{text!r} must be a finite number >= 0")
-    return value
+    return _number(text, float, 0, False)
 
 
 def positive_float(text: str) -> float:
     """argparse type: a finite number > 0."""
-    import argparse
-
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"{text!r} must be a finite number > 0")
-    return value
+    return _number(text, float, 0, True)
