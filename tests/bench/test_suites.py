@@ -70,23 +70,9 @@ def test_scene_file_suites(tmp_path):
 
 def _within(fn, seconds=20.0):
     """``fn()`` in a thread; fail instead of hanging (opening a FIFO for reading waits forever)."""
-    import threading
+    from tests.test_hostile_input import returns_within
 
-    box = {}
-
-    def target():
-        try:
-            box["value"] = fn()
-        except BaseException as exc:  # noqa: BLE001 - handed to the test
-            box["error"] = exc
-
-    t = threading.Thread(target=target, daemon=True)
-    t.start()
-    t.join(seconds)
-    assert not t.is_alive(), "blocked (a FIFO opened?)"
-    if "error" in box:
-        raise box["error"]
-    return box["value"]
+    return returns_within(fn, seconds)
 
 
 @pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="no FIFOs here")
