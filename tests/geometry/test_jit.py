@@ -76,3 +76,16 @@ def test_a_shared_cache_folder_that_others_can_write_is_not_used(tmp_path):
 
 def test_where_numba_has_a_cache_folder_bugnav_leaves_it_alone():
     assert jit.FALLBACK_CACHE_DIR is None and jit.ensure_cache_dir() is None
+
+
+def test_a_link_in_place_of_the_cache_folder_is_not_followed(tmp_path):
+    import os
+
+    target = tmp_path / "elsewhere"
+    target.mkdir(mode=0o700)
+    (tmp_path / f"bugnav-numba-{os.getuid()}").symlink_to(target)  # a private folder, but through a link
+    res = _probe(tmp_path)
+    assert res.returncode == 0, res.stderr[-2000:]
+    folder = res.stdout.split()[0]
+    assert not os.path.islink(folder) and folder.startswith(str(tmp_path / "bugnav-numba-"))
+    assert not os.listdir(target)

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import stat
 import sys
 import time
 
@@ -27,7 +28,6 @@ try:
 except ImportError:  # pragma: no cover - exercised only where numba is missing
     numba = None
     HAVE_NUMBA = False
-
 
 
 def _cache_probe():  # pragma: no cover - never called: numba's cache locators are asked about its file
@@ -66,9 +66,8 @@ def ensure_cache_dir(probe=_cache_probe) -> str | None:
         path = ""
     if path:
         try:
-            st = os.lstat(path)
-            safe = (os.path.isdir(path) and not os.path.islink(path) and st.st_uid == uid
-                    and not st.st_mode & 0o022)
+            st = os.lstat(path)  # the folder itself, never what a link points at
+            safe = stat.S_ISDIR(st.st_mode) and st.st_uid == uid and not st.st_mode & 0o022
         except OSError:
             safe = False
         if not safe:
