@@ -48,7 +48,7 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, os.path.dirname(__file__))
-from bench_cores import together  # noqa: E402
+from bench_cores import load, together  # noqa: E402
 from common import ArgumentParser, positive_int, table  # noqa: E402
 
 HERE = Path(__file__).resolve().parent
@@ -227,10 +227,6 @@ def cli_first_line(src: Path, spec: str, jobs: int) -> float:
             proc.kill()
             proc.wait()
         return first
-
-
-def load() -> str:
-    return " ".join(f"{x:.2f}" for x in os.getloadavg())
 
 
 def main() -> None:

@@ -174,6 +174,20 @@ def _near_edge(i, px, py, verts, nxt, tol):
     return qx * qx + qy * qy <= tol * tol
 
 
+@njit(cache=True, inline="always")
+def _crossing_x(i, py, verts, nxt):
+    """Where edge i (vertex i to vertex nxt[i]) crosses the horizontal line y = py, half-open in y (the
+    crossing-number rule); -inf if it does not cross it."""
+    j = nxt[i]
+    x0 = verts[i, 0]
+    y0 = verts[i, 1]
+    x1 = verts[j, 0]
+    y1 = verts[j, 1]
+    if (y0 > py) != (y1 > py):
+        return x0 + (py - y0) * (x1 - x0) / (y1 - y0)
+    return -math.inf
+
+
 @njit(cache=True)
 def _in_material(px, py, verts, nxt, tol):
     """True iff p lies strictly inside an obstacle (farther than tol from every edge).
@@ -185,15 +199,8 @@ def _in_material(px, py, verts, nxt, tol):
     for i in range(verts.shape[0]):
         if _near_edge(i, px, py, verts, nxt, tol):
             return False  # on the boundary: touching, not inside
-        j = nxt[i]
-        x0 = verts[i, 0]
-        y0 = verts[i, 1]
-        x1 = verts[j, 0]
-        y1 = verts[j, 1]
-        if (y0 > py) != (y1 > py):
-            xc = x0 + (py - y0) * (x1 - x0) / (y1 - y0)
-            if xc > px:
-                inside = not inside
+        if _crossing_x(i, py, verts, nxt) > px:
+            inside = not inside
     return inside
 
 
@@ -215,16 +222,9 @@ def _in_material_grid(px, py, verts, nxt, gx0, gy0, cs, nx, ny, cstart, cedge, t
     for c in range(c0, nx):
         k = row * nx + c
         for q in range(cstart[k], cstart[k + 1]):
-            i = cedge[q]
-            j = nxt[i]
-            x0 = verts[i, 0]
-            y0 = verts[i, 1]
-            x1 = verts[j, 0]
-            y1 = verts[j, 1]
-            if (y0 > py) != (y1 > py):
-                xc = x0 + (py - y0) * (x1 - x0) / (y1 - y0)
-                if xc > px and min(max(int(math.floor((xc - gx0) / cs)), 0), nx - 1) == c:
-                    inside = not inside
+            xc = _crossing_x(cedge[q], py, verts, nxt)
+            if xc > px and min(max(int(math.floor((xc - gx0) / cs)), 0), nx - 1) == c:
+                inside = not inside
     return inside
 
 
